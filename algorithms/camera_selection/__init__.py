@@ -1,0 +1,35 @@
+"""Camera selection for multi-camera rigs: paper 000's velocity map, paper 001's feature lifetime, baselines.
+
+Policies follow `SelectionPolicy` (see `base`); scenarios build them by import path with `load_policy`, e.g.
+`algorithms.camera_selection:VelocityMapSelector`.
+"""
+
+from algorithms.camera_selection.base import (
+    PolicyLoadError,
+    SegmentSelection,
+    Selection,
+    SelectionPolicy,
+    load_policy,
+    resolve_factory,
+)
+from algorithms.camera_selection.baselines import KeepMain, MostFeatures, MostFeaturesParams
+from algorithms.camera_selection.feature_lifetime import FeatureLifetimeSelector
+from algorithms.camera_selection.feature_lifetime import Params as FeatureLifetimeParams
+from algorithms.camera_selection.velocity_map import Params as VelocityMapParams
+from algorithms.camera_selection.velocity_map import VelocityMapSelector
+
+__all__ = [
+    "FeatureLifetimeParams",
+    "FeatureLifetimeSelector",
+    "KeepMain",
+    "MostFeatures",
+    "MostFeaturesParams",
+    "PolicyLoadError",
+    "SegmentSelection",
+    "Selection",
+    "SelectionPolicy",
+    "VelocityMapParams",
+    "VelocityMapSelector",
+    "load_policy",
+    "resolve_factory",
+]

@@ -1,0 +1,160 @@
+"""The contract every camera-selection policy follows, and what it returns.
+
+A policy sees, at each tick, the frames of all cameras of the rig that were captured at that tick, and says
+which camera should be the main (localisation / monitoring) view now. It never sees ground truth.
+
+    reset(cameras, main_camera, rate_hz)   once before a run: the camera names in rig order, the initial main
+                                            camera, and the nominal frame rate (Hz) used for time windows
+    step(frames) -> Selection               once per tick: camera name -> Frame; cameras absent from the mapping
+                                            were not captured this tick
+
+A scenario names a policy by an import path `package.module:callable` plus a mapping of parameters, and builds
+it as `factory(**params)` (see `load_policy`). The smallest useful policy, in a user's own module:
+
+    # mypkg/policies.py
+    from algorithms.camera_selection import Selection
+
+    class PreferFront:
+        def __init__(self, preferred: str = "front") -> None:
+            self.preferred = preferred
+        def reset(self, cameras, main_camera, rate_hz):
+            self._main = self.preferred if self.preferred in cameras else main_camera
+        def step(self, frames):
+            stamp_s = max(f.stamp_s for f in frames.values())
+            return Selection(stamp_s, self._main, blocked=False, scores={self._main: 1.0}, debug={})
+
+    # scenario: algorithm: {policy: "mypkg.policies:PreferFront", params: {preferred: "back"}}
+
+Policies may keep state between steps, but build it from frozen parameters in `reset`, so two runs with the
+same frames give the same selections.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from algorithms.types import Frame
+
+
+class PolicyLoadError(ValueError):
+    """An import path that does not name a callable building a selection policy."""
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Selection:
+    """What a policy decided at one tick."""
+
+    stamp_s: float  # stamp of the frames this selection was made at
+    main_camera: str  # the camera to use from now on
+    blocked: bool  # the main view (before any switch at this tick) was judged blocked at this frame
+    scores: Mapping[str, float]  # per camera, higher = better (for logging and plots, not a probability)
+    debug: Mapping[str, Any]  # method-specific: histograms, queues, keypoints (read-only arrays)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SegmentSelection:
+    """Paper 001's decision for one finished segment (a fixed time block; cameras change only at its end)."""
+
+    index: int  # 0-based segment number
+    start_stamp_s: float  # stamp of the first frame of the segment
+    end_stamp_s: float  # stamp of the last frame of the segment
+    tracking_ranking: tuple[str, ...]  # cameras, best first, by tracking score
+    identification_ranking: tuple[str, ...]  # cameras, best first, by identification score; () without template
+    tracking_scores: Mapping[str, float]  # mean stable tracked features per frame of the segment
+    identification_scores: Mapping[str, float]  # mean template matches per frame; {} without template
+
+
+@runtime_checkable
+class SelectionPolicy(Protocol):
+    """Chooses the main camera of a rig from the frames of all its cameras, tick by tick."""
+
+    def reset(self, cameras: Sequence[str], main_camera: str, rate_hz: float) -> None: ...
+
+    def step(self, frames: Mapping[str, Frame]) -> Selection: ...
+
+
+PolicyFactory = Callable[..., SelectionPolicy]
+
+
+def resolve_factory(path: str) -> PolicyFactory:
+    """The callable named by `package.module:callable` (the attribute may be dotted: `module:Class.build`)."""
+    module_name, sep, attr_path = path.partition(":")
+    if not sep or not module_name or not attr_path:
+        raise PolicyLoadError(f"policy path {path!r} must look like 'package.module:callable'")
+    try:
+        target: Any = importlib.import_module(module_name)
+    except ImportError as err:
+        raise PolicyLoadError(f"policy path {path!r}: cannot import {module_name!r}: {err}") from err
+    for attr in attr_path.split("."):
+        try:
+            target = getattr(target, attr)
+        except AttributeError:
+            raise PolicyLoadError(f"policy path {path!r}: {module_name!r} has no attribute {attr_path!r}") from None
+    if not callable(target):
+        raise PolicyLoadError(f"policy path {path!r} names a {type(target).__name__}, not a callable")
+    return target
+
+
+def load_policy(path: str, params: Mapping[str, Any] | None = None) -> SelectionPolicy:
+    """Builds `factory(**params)` from an import path and checks that the result is a SelectionPolicy."""
+    factory = resolve_factory(path)
+    try:
+        policy = factory(**dict(params or {}))
+    except TypeError as err:  # unknown or missing keyword: name the path so the scenario file can be fixed
+        raise PolicyLoadError(f"policy {path!r} rejected params {sorted(params or {})}: {err}") from err
+    if not isinstance(policy, SelectionPolicy):
+        raise PolicyLoadError(f"policy {path!r} built a {type(policy).__name__} without reset() and step()")
+    return policy
+
+
+def stamp_of(frames: Mapping[str, Frame], main_camera: str) -> float:
+    """The stamp a selection is reported at: the main camera's frame, else the latest frame of the tick."""
+    if not frames:
+        raise ValueError("step() needs at least one frame")
+    if main_camera in frames:
+        return float(frames[main_camera].stamp_s)
+    return float(max(frame.stamp_s for frame in frames.values()))
+
+
+def check_cameras(frames: Mapping[str, Frame], cameras: Sequence[str]) -> None:
+    """Raises on frames from cameras the policy was not reset with, or frames filed under another name."""
+    unknown = sorted(set(frames) - set(cameras))
+    if unknown:
+        raise ValueError(f"frames from unknown cameras {unknown}; the policy was reset with {list(cameras)}")
+    for name, frame in frames.items():
+        if frame.camera != name:
+            raise ValueError(f"frame of camera {frame.camera!r} passed under the name {name!r}")
+
+
+def check_reset(cameras: Sequence[str], main_camera: str, rate_hz: float) -> tuple[str, ...]:
+    """Validates reset() arguments shared by all policies; returns the camera names as a tuple."""
+    names = tuple(cameras)
+    if not names:
+        raise ValueError("a policy needs at least one camera")
+    if len(set(names)) != len(names):
+        raise ValueError(f"camera names must be unique, got {list(names)}")
+    if main_camera not in names:
+        raise ValueError(f"main camera {main_camera!r} is not one of {list(names)}")
+    if not rate_hz > 0:
+        raise ValueError(f"rate_hz must be positive, got {rate_hz}")
+    return names
+
+
+def grey_of(frame: Frame) -> npt.NDArray[np.uint8]:
+    """The frame's image as (H, W) uint8 grey (RGB frames are converted with OpenCV's luma weights)."""
+    if frame.image.ndim == 2:
+        return frame.image
+    return cv2.cvtColor(frame.image, cv2.COLOR_RGB2GRAY)
+
+
+def read_only(array: npt.NDArray[Any]) -> npt.NDArray[Any]:
+    """Marks an array read-only and returns it, so selections and states cannot be edited in place."""
+    array.setflags(write=False)
+    return array

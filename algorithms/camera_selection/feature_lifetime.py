@@ -1,0 +1,407 @@
+"""Paper 001, section 3: camera selection from SIFT feature lifetime (tracking) and template matches (identification).
+
+Per camera, at every frame:
+  1. SIFT keypoints and descriptors (cv2.SIFT_create; all features, as the paper does not cap them).
+  2. Matching to the previous frame of the same camera with FLANN and Lowe's ratio test (0.7; the paper only
+     says it filters by descriptor distance). The paper uses FLANN's K-means tree; the KD-tree forest
+     (algorithm=1, trees=5, checks=50) is the default here and `flann_index="kmeans"` gives the paper's. Both are
+     approximate; a previous feature matched by several current ones keeps only the closest, so tracks never fork.
+  3. Label propagation: a matched feature inherits its match's label and age + 1; an unmatched feature gets a
+     new label and age 0. Age counts the frames a feature has been followed, so a feature seen in frames 0..4 of
+     a steady sequence has ages 0, 1, 2, 3, 4. The paper creates the label when an unmatched feature is first
+     matched, which is the same track with the same ages counted from its first appearance.
+  4. Speed = displacement to its match in the previous frame, in px/frame (NaN for a new feature).
+  5. A feature is stable for tracking when age > min_lifetime_frames (2) and speed > min_speed_px (2 px/frame):
+     long-lived and moving, so neither background clutter (static), nor noise (new and slow), nor a spurious
+     match (new and fast). The frame's tracking count is the number of stable features.
+  6. Identification count = number of template features found in the frame (FLANN + ratio test, one frame
+     feature per template feature at most). The paper found RANSAC unnecessary; `ransac=True` counts
+     homography inliers instead.
+
+Segments: the ticks are cut into segments of round(rate_hz * segment_s) ticks (2 s in the paper); a view's
+score for a segment is the mean of its per-frame counts over the segment's frames. Rankings are by score, best
+first, ties by camera order. The camera changes only at segment ends.
+
+The paper picks, offline, each segment's camera from that segment's own scores; a `SegmentSelection` carries
+exactly that (compare it with an oracle for the same segment). A causal policy can only act on finished
+segments, so `FeatureLifetimeSelector.step` switches, at the last tick of segment k, to the best camera of
+segment k and keeps it for all of segment k+1.
+
+FLANN's randomised trees draw from OpenCV's global RNG, so results differ between two runs in one process;
+every index build here reseeds it (cv2.setRNGSeed(flann_seed)) so the same frames give the same selections.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Literal
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from algorithms.camera_selection.base import (
+    Selection,
+    SegmentSelection,
+    check_cameras,
+    check_reset,
+    grey_of,
+    read_only,
+    stamp_of,
+)
+from algorithms.types import Frame
+
+Mode = Literal["tracking", "identification"]
+FlannIndex = Literal["kdtree", "kmeans"]
+
+# FLANN index ids; OpenCV 5's Python module no longer exports the FLANN_INDEX_* constants.
+_FLANN_KDTREE = 1
+_FLANN_KMEANS = 2
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Params:
+    segment_s: float = 2.0  # segment length; the camera changes only at segment ends
+    min_lifetime_frames: int = 2  # stable when age > this many frames
+    min_speed_px: float = 2.0  # stable when speed > this, px/frame
+    ratio: float = 0.7  # Lowe's ratio test: best distance < ratio * second best
+    sift_features: int = 0  # SIFT features per frame; 0 = all (the paper's choice)
+    flann_index: FlannIndex = "kdtree"
+    flann_trees: int = 5
+    flann_checks: int = 50
+    flann_seed: int = 0  # OpenCV RNG seed set before each FLANN index build (determinism)
+    template: npt.NDArray[np.uint8] | None = None  # (H, W) grey or (H, W, 3) RGB image of the object of interest
+    ransac: bool = False  # identification counts RANSAC homography inliers instead of ratio-test matches
+    ransac_reproj_px: float = 3.0
+    mode: Mode = "tracking"  # which score picks the main camera in `FeatureLifetimeSelector`
+
+    def __post_init__(self) -> None:
+        if not self.segment_s > 0:
+            raise ValueError(f"segment_s must be positive, got {self.segment_s}")
+        if not 0 < self.ratio <= 1:
+            raise ValueError(f"ratio must be in (0, 1], got {self.ratio}")
+        if self.flann_index not in ("kdtree", "kmeans"):
+            raise ValueError(f"flann_index must be 'kdtree' or 'kmeans', got {self.flann_index!r}")
+        if self.mode not in ("tracking", "identification"):
+            raise ValueError(f"mode must be 'tracking' or 'identification', got {self.mode!r}")
+        if self.mode == "identification" and self.template is None:
+            raise ValueError("mode='identification' needs a template image")
+        if self.template is not None:
+            if self.template.dtype != np.uint8 or self.template.ndim not in (2, 3):
+                raise ValueError(f"template must be (H, W) or (H, W, 3) uint8, got {self.template.shape} "
+                                 f"{self.template.dtype}")
+            self.template.setflags(write=False)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Features:
+    """SIFT features of one frame with their track labels; arrays read-only."""
+
+    keypoints_px: npt.NDArray[np.float32]  # (N, 2) x, y
+    descriptors: npt.NDArray[np.float32]  # (N, 128)
+    labels: npt.NDArray[np.int64]  # (N,) track label
+    ages_frames: npt.NDArray[np.int64]  # (N,) frames followed so far; 0 = new in this frame
+    speeds_px: npt.NDArray[np.float32]  # (N,) displacement to the match in the previous frame; NaN if new
+
+    def stable(self, params: Params) -> npt.NDArray[np.bool_]:
+        """(N,) lifetime > min_lifetime_frames and speed > min_speed_px (NaN speeds compare False)."""
+        with np.errstate(invalid="ignore"):
+            return (self.ages_frames > params.min_lifetime_frames) & (self.speeds_px > params.min_speed_px)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Template:
+    keypoints_px: npt.NDArray[np.float32]  # (M, 2)
+    descriptors: npt.NDArray[np.float32]  # (M, 128)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SegmentSums:
+    """Running sums of the segment in progress."""
+
+    index: int
+    ticks: int  # ticks taken in this segment
+    start_stamp_s: float | None
+    end_stamp_s: float | None
+    tracking: Mapping[str, float]  # camera -> sum of per-frame tracking counts
+    identification: Mapping[str, float]  # camera -> sum of per-frame identification counts
+    frames: Mapping[str, int]  # camera -> frames it delivered in this segment
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class State:
+    cameras: tuple[str, ...]
+    main_camera: str
+    segment_ticks: int  # ticks per segment: round(rate_hz * segment_s)
+    features: Mapping[str, Features | None]  # last frame of each camera; None until it has one
+    next_label: int
+    template: Template | None
+    segment: SegmentSums
+    last_segment: SegmentSelection | None = field(default=None)
+
+
+def make_sift(params: Params) -> cv2.SIFT:
+    return cv2.SIFT_create(nfeatures=params.sift_features)
+
+
+def detect(grey: npt.NDArray[np.uint8], sift: cv2.SIFT) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]:
+    """(N, 2) keypoint positions and (N, 128) float32 SIFT descriptors."""
+    keypoints, descriptors = sift.detectAndCompute(grey, None)
+    if not keypoints or descriptors is None:
+        return np.empty((0, 2), np.float32), np.empty((0, 128), np.float32)
+    return cv2.KeyPoint_convert(keypoints).reshape(-1, 2).astype(np.float32), descriptors.astype(np.float32)
+
+
+def ratio_matches(
+    query: npt.NDArray[np.float32], train: npt.NDArray[np.float32], params: Params
+) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """FLANN 2-NN of each query in `train` + ratio test, at most one query per train feature (the closest).
+
+    Returns (query indices, train indices) of the kept matches.
+    """
+    empty = (np.empty(0, np.intp), np.empty(0, np.intp))
+    if len(query) == 0 or len(train) < 2:  # the ratio test needs two neighbours
+        return empty
+    if params.flann_index == "kdtree":
+        index = {"algorithm": _FLANN_KDTREE, "trees": params.flann_trees}
+    else:
+        index = {"algorithm": _FLANN_KMEANS, "branching": 32, "iterations": 11}  # FLANN defaults
+    cv2.setRNGSeed(params.flann_seed)  # FLANN's random trees and centres draw from this RNG
+    matcher = cv2.FlannBasedMatcher(index, {"checks": params.flann_checks})
+    best: dict[int, tuple[float, int]] = {}  # train index -> (distance, query index)
+    for pair in matcher.knnMatch(query, train, k=2):
+        if len(pair) < 2:
+            continue
+        first, second = pair
+        if first.distance < params.ratio * second.distance:
+            kept = best.get(first.trainIdx)
+            if kept is None or first.distance < kept[0]:
+                best[first.trainIdx] = (first.distance, first.queryIdx)
+    if not best:
+        return empty
+    train_idx = np.fromiter(best.keys(), np.intp, len(best))
+    query_idx = np.fromiter((q for _, q in best.values()), np.intp, len(best))
+    return query_idx, train_idx
+
+
+def propagate_labels(
+    prev: Features | None,
+    keypoints_px: npt.NDArray[np.float32],
+    descriptors: npt.NDArray[np.float32],
+    next_label: int,
+    params: Params,
+) -> tuple[Features, int]:
+    """Labels, ages and speeds of this frame's features from the previous frame's; returns the next free label."""
+    n = len(keypoints_px)
+    labels = np.full(n, -1, np.int64)
+    ages = np.zeros(n, np.int64)
+    speeds = np.full(n, np.nan, np.float32)
+    if prev is not None:
+        cur_idx, prev_idx = ratio_matches(descriptors, prev.descriptors, params)
+        labels[cur_idx] = prev.labels[prev_idx]
+        ages[cur_idx] = prev.ages_frames[prev_idx] + 1
+        speeds[cur_idx] = np.linalg.norm(keypoints_px[cur_idx] - prev.keypoints_px[prev_idx], axis=1)
+    new = labels < 0
+    labels[new] = np.arange(next_label, next_label + int(new.sum()))
+    features = Features(
+        read_only(keypoints_px), read_only(descriptors), read_only(labels), read_only(ages), read_only(speeds)
+    )
+    return features, next_label + int(new.sum())
+
+
+def make_template(image: npt.NDArray[np.uint8], sift: cv2.SIFT) -> Template:
+    grey = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_RGB2GRAY)
+    keypoints_px, descriptors = detect(grey, sift)
+    return Template(read_only(keypoints_px), read_only(descriptors))
+
+
+def identification_count(
+    keypoints_px: npt.NDArray[np.float32], descriptors: npt.NDArray[np.float32], template: Template, params: Params
+) -> int:
+    """Template features found in this frame (ratio test), or RANSAC homography inliers when params.ransac.
+
+    The template is the query and the frame the train set, as in OpenCV's object-in-scene recipe: the search
+    runs once per template feature (a few hundred) rather than once per frame feature (often thousands).
+    """
+    template_idx, frame_idx = ratio_matches(template.descriptors, descriptors, params)
+    if not params.ransac:
+        return len(frame_idx)
+    if len(frame_idx) < 4:  # a homography needs four correspondences: nothing consistent to count
+        return 0
+    _H, inliers = cv2.findHomography(
+        template.keypoints_px[template_idx], keypoints_px[frame_idx], cv2.RANSAC, params.ransac_reproj_px
+    )
+    return 0 if inliers is None else int(inliers.sum())
+
+
+def ranking(scores: Mapping[str, float], cameras: Sequence[str]) -> tuple[str, ...]:
+    """Cameras by score, best first; equal scores keep camera order (sorted() is stable)."""
+    return tuple(sorted(cameras, key=lambda name: -scores[name]))
+
+
+def _empty_segment(index: int, cameras: Sequence[str]) -> SegmentSums:
+    zeros = MappingProxyType({name: 0.0 for name in cameras})
+    return SegmentSums(index, 0, None, None, zeros, zeros, MappingProxyType({name: 0 for name in cameras}))
+
+
+def _finish(segment: SegmentSums, cameras: Sequence[str], with_template: bool) -> SegmentSelection:
+    def mean(sums: Mapping[str, float]) -> dict[str, float]:
+        return {name: sums[name] / segment.frames[name] if segment.frames[name] else 0.0 for name in cameras}
+
+    tracking = mean(segment.tracking)
+    identification = mean(segment.identification) if with_template else {}
+    assert segment.start_stamp_s is not None and segment.end_stamp_s is not None
+    return SegmentSelection(
+        index=segment.index,
+        start_stamp_s=segment.start_stamp_s,
+        end_stamp_s=segment.end_stamp_s,
+        tracking_ranking=ranking(tracking, cameras),
+        identification_ranking=ranking(identification, cameras) if with_template else (),
+        tracking_scores=MappingProxyType(tracking),
+        identification_scores=MappingProxyType(identification),
+    )
+
+
+def init(params: Params, cameras: Sequence[str], main_camera: str, rate_hz: float) -> State:
+    names = check_reset(cameras, main_camera, rate_hz)
+    template = None if params.template is None else make_template(params.template, make_sift(params))
+    return State(
+        cameras=names,
+        main_camera=main_camera,
+        segment_ticks=max(1, round(rate_hz * params.segment_s)),
+        features=MappingProxyType({name: None for name in names}),
+        next_label=0,
+        template=template,
+        segment=_empty_segment(0, names),
+    )
+
+
+def step(
+    state: State, frames: Mapping[str, Frame], params: Params, sift: cv2.SIFT | None = None
+) -> tuple[State, Selection]:
+    """One tick: track features per camera, add to the segment's sums, and close the segment at its last tick."""
+    check_cameras(frames, state.cameras)
+    if sift is None:
+        sift = make_sift(params)
+    seg = state.segment
+    features: dict[str, Features | None] = {}
+    tracking = dict(seg.tracking)
+    identification = dict(seg.identification)
+    seen = dict(seg.frames)
+    next_label = state.next_label
+    debug_cams: dict[str, dict[str, Any]] = {}
+    for name in state.cameras:
+        frame = frames.get(name)
+        if frame is None:  # no frame this tick: the track chain breaks, features restart at age 0
+            features[name] = None
+            continue
+        keypoints_px, descriptors = detect(grey_of(frame), sift)
+        feats, next_label = propagate_labels(state.features[name], keypoints_px, descriptors, next_label, params)
+        features[name] = feats
+        stable = read_only(feats.stable(params))
+        n_track = int(stable.sum())
+        n_ident = 0 if state.template is None else identification_count(
+            keypoints_px, descriptors, state.template, params)
+        tracking[name] += n_track
+        identification[name] += n_ident
+        seen[name] += 1
+        debug_cams[name] = {"features": feats, "stable": stable, "tracking_count": n_track,
+                            "identification_count": n_ident}
+
+    stamp_s = stamp_of(frames, state.main_camera)
+    seg = SegmentSums(
+        index=seg.index,
+        ticks=seg.ticks + 1,
+        start_stamp_s=stamp_s if seg.start_stamp_s is None else seg.start_stamp_s,
+        end_stamp_s=stamp_s,
+        tracking=MappingProxyType(tracking),
+        identification=MappingProxyType(identification),
+        frames=MappingProxyType(seen),
+    )
+    with_template = state.template is not None
+    finished: SegmentSelection | None = None
+    main_camera = state.main_camera
+    last_segment = state.last_segment
+    if seg.ticks >= state.segment_ticks:
+        finished = _finish(seg, state.cameras, with_template)
+        main_camera = (finished.identification_ranking if params.mode == "identification"
+                       else finished.tracking_ranking)[0]
+        last_segment = finished
+        running = finished.identification_scores if params.mode == "identification" else finished.tracking_scores
+        seg = _empty_segment(seg.index + 1, state.cameras)
+    else:
+        sums = seg.identification if params.mode == "identification" else seg.tracking
+        running = {name: sums[name] / seg.frames[name] if seg.frames[name] else 0.0 for name in state.cameras}
+
+    new_state = State(state.cameras, main_camera, state.segment_ticks, MappingProxyType(features), next_label,
+                      state.template, seg, last_segment)
+    selection = Selection(
+        stamp_s=stamp_s,
+        main_camera=main_camera,
+        blocked=False,  # this method ranks views; it has no notion of a blocked view
+        # the running mean of the current segment; at a segment's last tick, that segment's score
+        scores=MappingProxyType(dict(running)),
+        debug=MappingProxyType({"cameras": debug_cams, "segment": finished, "segment_index": state.segment.index,
+                                "segment_tick": state.segment.ticks}),
+    )
+    return new_state, selection
+
+
+def select_segments(
+    ticks: Iterable[Mapping[str, Frame]],
+    cameras: Sequence[str],
+    rate_hz: float,
+    params: Params,
+) -> list[SegmentSelection]:
+    """Offline, as in the paper: the SegmentSelection of every complete segment of a recorded sequence."""
+    state = init(params, cameras, cameras[0], rate_hz)
+    sift = make_sift(params)
+    segments = []
+    for frames in ticks:
+        state, selection = step(state, frames, params, sift)
+        if selection.debug["segment"] is not None:
+            segments.append(selection.debug["segment"])
+    return segments
+
+
+class FeatureLifetimeSelector:
+    """Paper 001's method as a SelectionPolicy: `FeatureLifetimeSelector(**params)` with `Params` field names.
+
+    `template_path` (a grey-readable image file) may stand in for `template`, for scenario files.
+    `segments` lists the SegmentSelection of every segment finished since reset().
+    """
+
+    def __init__(self, template_path: str | None = None, **params: Any) -> None:
+        if template_path is not None:
+            if params.get("template") is not None:
+                raise ValueError("give either template or template_path, not both")
+            image = cv2.imread(template_path, cv2.IMREAD_GRAYSCALE)
+            if image is None:
+                raise ValueError(f"cannot read template image {template_path!r}")
+            params["template"] = image
+        self.params = Params(**params)
+        self._sift = make_sift(self.params)
+        self._state: State | None = None
+        self._segments: list[SegmentSelection] = []
+
+    @property
+    def state(self) -> State:
+        if self._state is None:
+            raise RuntimeError("call reset() before step()")
+        return self._state
+
+    @property
+    def segments(self) -> tuple[SegmentSelection, ...]:
+        return tuple(self._segments)
+
+    def reset(self, cameras: Sequence[str], main_camera: str, rate_hz: float) -> None:
+        self._state = init(self.params, cameras, main_camera, rate_hz)
+        self._segments = []
+
+    def step(self, frames: Mapping[str, Frame]) -> Selection:
+        self._state, selection = step(self.state, frames, self.params, self._sift)
+        if selection.debug["segment"] is not None:
+            self._segments.append(selection.debug["segment"])
+        return selection

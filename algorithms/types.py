@@ -1,0 +1,136 @@
+"""Data types the algorithms consume and produce.
+
+numpy only: these are the contract between a data source (the simulator, or a real robot's logs) and the
+perception methods. Nothing here carries ground truth.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+
+class FrameError(ValueError):
+    """A frame whose arrays do not match its calibration."""
+
+
+@dataclass(frozen=True, slots=True)
+class CameraIntrinsics:
+    """Pinhole intrinsics in pixels, OpenCV convention (x right, y down, z forward), no distortion."""
+
+    width_px: int
+    height_px: int
+    fx_px: float
+    fy_px: float
+    cx_px: float
+    cy_px: float
+
+    @property
+    def K(self) -> npt.NDArray[np.float64]:
+        return np.array([[self.fx_px, 0.0, self.cx_px], [0.0, self.fy_px, self.cy_px], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class CameraCalibration:
+    """Nominal calibration of one camera: what a real robot's calibration file would hold."""
+
+    name: str
+    intrinsics: CameraIntrinsics
+    T_base_camera: npt.NDArray[np.float64]  # (4, 4), OpenCV camera frame in the robot base frame
+    rate_hz: float
+    stereo_baseline_m: float | None = None  # set for the left camera of a stereo unit
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Frame:
+    """One capture from one camera. Contains no ground truth.
+
+    `image` is (H, W) uint8 for grey cameras or (H, W, 3) uint8 RGB; row 0 is the top of the image.
+    `depth_m` is (H, W) float32 z-depth along the optical axis, aligned with `image`; 0 means no return.
+    """
+
+    index: int
+    stamp_s: float
+    camera: str
+    intrinsics: CameraIntrinsics
+    image: npt.NDArray[np.uint8]
+    depth_m: npt.NDArray[np.float32] | None = None
+
+    def __post_init__(self) -> None:
+        h, w = self.intrinsics.height_px, self.intrinsics.width_px
+        if self.image.shape[:2] != (h, w) or self.image.ndim not in (2, 3):
+            raise FrameError(f"image shape {self.image.shape} does not match {(h, w)} for camera {self.camera!r}")
+        if self.depth_m is not None and self.depth_m.shape != (h, w):
+            raise FrameError(f"depth shape {self.depth_m.shape} != {(h, w)} for camera {self.camera!r}")
+        self.image.setflags(write=False)
+        if self.depth_m is not None:
+            self.depth_m.setflags(write=False)
+
+    @property
+    def is_grey(self) -> bool:
+        return self.image.ndim == 2
+
+
+@dataclass(frozen=True, slots=True)
+class EncoderReading:
+    """Cumulative wheel encoder counts, as a robot's firmware reports them."""
+
+    stamp_s: float
+    left_ticks: int
+    right_ticks: int
+
+
+@dataclass(frozen=True, slots=True)
+class Pose2D:
+    """Planar pose of the robot base in the odometry frame: metres and radians."""
+
+    x_m: float
+    y_m: float
+    theta_rad: float
+
+    def as_matrix(self) -> npt.NDArray[np.float64]:
+        """(4, 4) SE(3) with z = 0."""
+        c, s = np.cos(self.theta_rad), np.sin(self.theta_rad)
+        T = np.eye(4)
+        T[:2, :2] = [[c, -s], [s, c]]
+        T[0, 3], T[1, 3] = self.x_m, self.y_m
+        return T
+
+
+@dataclass(frozen=True, slots=True)
+class OdometryReading:
+    """Odometry integrated from encoder ticks (the firmware's estimate), plus the raw counts."""
+
+    stamp_s: float
+    pose: Pose2D
+    encoders: EncoderReading
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class RangeScan:
+    """Ranges from one device (laser or sonar ring). NaN where the device reports no return."""
+
+    stamp_s: float
+    device: str
+    angles_rad: npt.NDArray[np.float64]  # (N,) beam headings in the device frame
+    ranges_m: npt.NDArray[np.float64]  # (N,)
+    max_range_m: float
+
+    def __post_init__(self) -> None:
+        if self.angles_rad.shape != self.ranges_m.shape:
+            raise FrameError(f"{self.device}: {self.angles_rad.shape} angles but {self.ranges_m.shape} ranges")
+        self.angles_rad.setflags(write=False)
+        self.ranges_m.setflags(write=False)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Observation:
+    """Everything a real robot would have received at one tick: only the sensors that were due."""
+
+    stamp_s: float
+    tick: int
+    frames: dict[str, Frame] = field(default_factory=dict)  # camera name -> frame
+    odometry: OdometryReading | None = None
+    ranges: dict[str, RangeScan] = field(default_factory=dict)  # device name -> scan

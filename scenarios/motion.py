@@ -1,0 +1,47 @@
+"""The robot's motion script of a scenario: stand still, hold a velocity, or follow waypoints.
+
+This is part of the scenario's definition, not robot software, so it steers from the true pose (sim.drive says why).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from scenarios.spec import MotionSpec
+from sim.drive import DriveController, WaypointFollower
+from sim.robot_spec import ROBOT_SPECS
+from sim.world import World
+
+
+class Motion:
+    def __init__(self, spec: MotionSpec, world: World, waypoints_xy: np.ndarray | None) -> None:
+        self.spec = spec
+        self._follower = None
+        self._controller = None
+        if world.config.robot is None:
+            return
+        robot = ROBOT_SPECS[world.config.robot]
+        if spec.kind == "waypoints":
+            self._follower = WaypointFollower(robot, waypoints_xy, speed_m_s=spec.speed_m_s,
+                                              tolerance_m=spec.tolerance_m, loop=spec.loop)
+            self._n_waypoints = len(waypoints_xy)
+        else:
+            self._controller = DriveController(robot)
+
+    def update(self, world: World, dt_s: float) -> None:
+        if self._follower is not None:
+            state = self._follower.step(world.base_pose2d(), dt_s)
+        elif self._controller is not None:
+            v, omega = (self.spec.v_m_s, self.spec.omega_rad_s) if self.spec.kind == "velocity" else (0.0, 0.0)
+            state = self._controller.step(v, omega, dt_s)
+        else:
+            return
+        world.set_wheel_speeds(state.left_rad_s, state.right_rad_s)
+
+    def metrics(self) -> dict[str, float]:
+        if self._follower is None:
+            return {}
+        f = self._follower
+        # A route is completed when every waypoint was reached once (for a loop: back at the first one).
+        needed = self._n_waypoints + (1 if self.spec.loop else 0)
+        return {"waypoints_reached": float(f.reached), "route_completed": float(f.reached >= needed)}

@@ -1,0 +1,137 @@
+"""Run one scenario: build the world, drive it, render the sensors due at each tick, score, write the result.
+
+The result is one JSON document (DESIGN.md). It is written atomically; a run that raises is recorded as failed
+with its error and traceback (exit code 3), and nothing else is lost.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from scenarios import __version__
+from scenarios.atomic import write_json
+from scenarios.build import sensor_config, waypoints_xy, world_config
+from scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RUN_ERROR
+from scenarios.motion import Motion
+from scenarios.scoring import SCORERS
+from scenarios.spec import ScenarioSpec, compare
+from sim.sensors import SensorSuite
+from sim.world import World
+
+CONTROL_RATE_HZ = 50.0
+
+
+@dataclass
+class RunResult:
+    scenario: str
+    seed: int
+    passed: bool
+    status: str  # "passed" | "failed" (criteria) | "error" (the run itself failed)
+    metrics: dict[str, float] = field(default_factory=dict)
+    criteria: list[dict[str, Any]] = field(default_factory=list)
+    sim_s: float = 0.0
+    wall_s: float = 0.0
+    frames: dict[str, int] = field(default_factory=dict)
+    frames_expected: dict[str, int] = field(default_factory=dict)
+    parameters: dict[str, Any] = field(default_factory=dict)
+    error: str | None = None
+    traceback: str | None = None
+
+    @property
+    def exit_code(self) -> int:
+        return {"passed": EXIT_PASSED, "failed": EXIT_FAILED_CRITERIA}.get(self.status, EXIT_RUN_ERROR)
+
+    def to_json(self) -> dict[str, Any]:
+        doc = {"scenario": self.scenario, "seed": self.seed, "rigbench": __version__, "passed": self.passed,
+               "status": self.status, "metrics": self.metrics, "criteria": self.criteria, "sim_s": self.sim_s,
+               "wall_s": self.wall_s, "frames": self.frames, "frames_expected": self.frames_expected,
+               "parameters": self.parameters}
+        if self.error is not None:
+            doc["error"], doc["traceback"] = self.error, self.traceback
+        return doc
+
+
+def evaluate(spec: ScenarioSpec, metrics: dict[str, float]) -> list[dict[str, Any]]:
+    out = []
+    for c in spec.criteria:
+        actual = metrics.get(c.metric)
+        if actual is None:
+            out.append({"name": c.metric, "metric": c.metric, "success": c.success, "acceptable": c.acceptable,
+                        "actual": None, "level": "missing", "passed": False})
+            continue
+        success = compare(actual, c.success)
+        acceptable = success or (c.acceptable is not None and compare(actual, c.acceptable))
+        out.append({"name": c.metric, "metric": c.metric, "success": c.success, "acceptable": c.acceptable,
+                    "actual": actual, "level": "success" if success else ("acceptable" if acceptable else "failed"),
+                    "passed": acceptable})
+    return out
+
+
+def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = None,
+        rerun_path: Path | None = None, parameters: dict[str, Any] | None = None) -> RunResult:
+    """Run a validated scenario. Never raises for a failure of the run itself: that becomes status 'error'."""
+    seed = spec.seed if seed is None else seed
+    result = RunResult(spec.name, seed, False, "error", parameters=dict(parameters or {}))
+    t0 = time.perf_counter()
+    try:
+        _simulate(spec, seed, result, out_dir, rerun_path)
+        result.criteria = evaluate(spec, result.metrics)
+        result.passed = all(c["passed"] for c in result.criteria)
+        result.status = "passed" if result.passed else "failed"
+    except Exception as exc:  # noqa: BLE001 - a failed run is recorded, never lost
+        result.error = f"{type(exc).__name__}: {exc}"
+        result.traceback = traceback.format_exc()
+    result.wall_s = time.perf_counter() - t0
+    if result.status != "error" and result.wall_s > 0:
+        result.metrics["rtf"] = result.sim_s / result.wall_s
+        result.criteria = evaluate(spec, result.metrics)
+        result.passed = all(c["passed"] for c in result.criteria)
+        result.status = "passed" if result.passed else "failed"
+    if out_dir is not None:
+        write_json(Path(out_dir) / "metrics.json", result.to_json())
+    return result
+
+
+def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | None,
+              rerun_path: Path | None) -> None:
+    recording = None
+    world = World.build(world_config(spec))
+    suite = SensorSuite(world, sensor_config(spec, segmentation=rerun_path is not None and spec.record.segmentation),
+                        scenario=spec.name, seed=seed)
+    try:
+        motion = Motion(spec.motion, world, waypoints_xy(spec, world) if spec.motion.kind == "waypoints" else None)
+        scorer = SCORERS[spec.scorer]()
+        if rerun_path is not None:
+            from scenarios.recording import Recording  # rerun is only imported when a recording is asked for
+
+            recording = Recording(rerun_path, spec, world, suite)
+        dt = world.model.opt.timestep
+        steps = int(round(spec.duration_s / dt))
+        control_every = max(1, int(round(1.0 / (CONTROL_RATE_HZ * dt))))
+        for step in range(steps):
+            if step % control_every == 0:
+                motion.update(world, control_every * dt)
+            obs, truth = suite.capture(step)
+            if truth is not None:
+                series = scorer.observe(obs, truth)
+                if recording is not None:
+                    recording.log(obs, truth, series)
+            world.step()
+        metrics = scorer.finish()
+        metrics.update(motion.metrics())
+        expected = suite.expected(steps)
+        result.frames, result.frames_expected = dict(suite.delivered), expected
+        metrics["frames_ratio_min"] = min(
+            (suite.delivered[k] / v for k, v in expected.items() if v > 0), default=1.0)
+        result.metrics = {k: float(v) for k, v in metrics.items()}
+        result.sim_s = steps * dt
+        if recording is not None:
+            recording.log_metrics(result.metrics)
+    finally:
+        suite.close()
+        if recording is not None:
+            recording.close()

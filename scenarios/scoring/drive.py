@@ -1,0 +1,54 @@
+"""Scoring of driving scenarios: raw odometry against the true trajectory, and sensor delivery."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from algorithms.types import Observation
+from scenarios.scoring.trajectory import ate_translation_rmse_m, path_length_m
+from sim.conventions import wrap_angle
+from sim.ground_truth import Truth
+
+DRIVE_METRICS = frozenset({
+    "odom_endpoint_drift_m", "odom_ate_m", "odom_ate_aligned_m", "odom_heading_drift_deg", "odom_drift_percent",
+    "path_length_m", "frames_ratio_min", "rtf", "waypoints_reached", "route_completed",
+})
+
+
+class DriveScorer:
+    """Collects the odometry and the true base pose at every odometry sample."""
+
+    def __init__(self) -> None:
+        self.stamps_s: list[float] = []
+        self.T_true: list[np.ndarray] = []
+        self.T_odom: list[np.ndarray] = []
+        self.heading_true: list[float] = []
+        self.heading_odom: list[float] = []
+
+    def observe(self, obs: Observation, truth: Truth) -> dict[str, float]:
+        """Per-tick series (for the recording): the current odometry error."""
+        if obs.odometry is None or truth.T_world_base is None:
+            return {}
+        self.stamps_s.append(obs.stamp_s)
+        self.T_true.append(truth.T_world_base)
+        self.T_odom.append(obs.odometry.pose.as_matrix())
+        self.heading_true.append(truth.base_pose.theta_rad)
+        self.heading_odom.append(obs.odometry.pose.theta_rad)
+        err = float(np.linalg.norm(self.T_odom[-1][:2, 3] - self.T_true[-1][:2, 3]))
+        return {"odom_error_m": err}
+
+    def finish(self) -> dict[str, float]:
+        if len(self.stamps_s) < 2:
+            raise RuntimeError("the drive scorer saw fewer than two odometry samples")
+        drift = float(np.linalg.norm(self.T_odom[-1][:2, 3] - self.T_true[-1][:2, 3]))
+        length = path_length_m(self.T_true)
+        return {
+            "odom_endpoint_drift_m": drift,
+            "odom_ate_m": ate_translation_rmse_m(self.stamps_s, self.T_true, self.T_odom, align=False),
+            "odom_ate_aligned_m": ate_translation_rmse_m(self.stamps_s, self.T_true, self.T_odom, align=True),
+            "odom_heading_drift_deg": abs(math.degrees(wrap_angle(self.heading_odom[-1] - self.heading_true[-1]))),
+            "odom_drift_percent": 100.0 * drift / length if length > 0 else 0.0,
+            "path_length_m": length,
+        }

@@ -1,0 +1,44 @@
+"""Device presets for the cameras a scenario can add by name (SPECS.md numbers)."""
+
+from __future__ import annotations
+
+import math
+
+from sim.cameras import CameraSpec, camera_from_hfov
+
+# Nominal mount height of the floor camera's view geometry is the robot's; the pitch sets the covered floor band.
+# Near preset (paper 004): floor 0.2 - 1.1 m ahead; far preset: 0.6 - 4.5 m.
+FLOOR_CAMERA_PITCH_DEG = {"near": -55.0, "far": -22.0}
+
+
+def xtion(name: str = "rgbd", *, rate_hz: float = 30.0, pitch_deg: float = -15.0) -> CameraSpec:
+    """Asus Xtion Pro Live: RGB + depth 640 x 480, 58 x 45 deg (so fovy is the datasheet's 45 deg)."""
+    return CameraSpec(name, 640, 480, 45.0, rate_hz, kind="rgb", depth=True, mount="rgbd_mount",
+                      pitch_deg=pitch_deg)
+
+
+def floor_camera(name: str = "floor", *, preset: str = "near", rate_hz: float = 20.0) -> CameraSpec:
+    """Colour camera of about 80 deg HFOV looking down at the floor ahead (paper 004)."""
+    return camera_from_hfov(name, width_px=320, height_px=240, hfov_deg=80.0, rate_hz=rate_hz, kind="rgb",
+                            mount="floor_cam_mount", pitch_deg=FLOOR_CAMERA_PITCH_DEG[preset])
+
+
+def ptz_vcc50i(name: str = "ptz", *, hfov_deg: float = 45.0, rate_hz: float = 30.0) -> CameraSpec:
+    """Canon VC-C50i class PTZ head, wide end of the zoom (45 deg HFOV) by default."""
+    return camera_from_hfov(name, width_px=320, height_px=240, hfov_deg=hfov_deg, rate_hz=rate_hz, kind="rgb",
+                            mount="ptz_mount", ptz=True)
+
+
+def world_camera(name: str, *, pos_m: tuple[float, float, float], yaw_deg: float, pitch_deg: float,
+                 width_px: int = 320, height_px: int = 240, hfov_deg: float = 60.0, rate_hz: float = 30.0,
+                 kind: str = "rgb") -> CameraSpec:
+    """A fixed surveillance camera."""
+    return camera_from_hfov(name, width_px=width_px, height_px=height_px, hfov_deg=hfov_deg, rate_hz=rate_hz,
+                            kind=kind, mount="world", pos_m=pos_m, yaw_deg=yaw_deg, pitch_deg=pitch_deg)
+
+
+PRESETS = {"xtion": xtion, "floor_camera": floor_camera, "ptz_vcc50i": ptz_vcc50i}
+
+
+def hfov_deg(spec: CameraSpec) -> float:
+    return math.degrees(2.0 * math.atan(math.tan(math.radians(spec.fovy_deg) / 2.0) * spec.width_px / spec.height_px))

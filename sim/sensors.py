@@ -1,0 +1,231 @@
+"""The sensor suite: which sensors exist, when each is due, and turning rendered views into what a robot receives.
+
+Every camera due at a physics step is rendered together through one TiledRenderer call. Noise is applied after
+rendering from generators keyed by (scenario, seed, sensor). The suite returns an Observation (what a real robot gets)
+and the Truth of the same instant (what only the simulator knows), separately.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from algorithms.types import CameraCalibration, Frame, Observation, OdometryReading, RangeScan
+from sim import depth as depth_models
+from sim.cameras import CameraSpec
+from sim.conventions import intrinsics_from_fovy
+from sim.ground_truth import GeomClasses, Truth, camera_poses, free_body_poses
+from sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
+from sim.ranges import Laser, LaserParams, SonarRing, SonarParams
+from sim.render import TiledRenderer, ViewRequest
+from sim.rig import RigConfig
+from sim.robot_spec import ROBOT_SPECS
+from sim.schedule import Rate
+from sim.seeding import rng_for
+from sim.world import World
+
+
+@dataclass(frozen=True, slots=True)
+class SensorConfig:
+    """Sensors beyond the cameras of the world config, and their noise."""
+
+    encoders: EncoderParams = field(default_factory=EncoderParams)
+    odometry_rate_hz: float = 50.0
+    laser: bool = False
+    laser_rate_hz: float = 10.0
+    sonar: bool = False
+    sonar_rate_hz: float = 10.0
+    grey_noise_sigma: float = 1.0  # grey levels; camera read noise
+    depth_params: depth_models.StereoParams | None = None  # None: derived from the rig
+    xtion: depth_models.XtionParams = field(default_factory=depth_models.XtionParams)
+    truth_segmentation: bool = False  # render segmentation for the scorer / recording
+
+
+@dataclass(frozen=True, slots=True)
+class _Camera:
+    sensor: str
+    rate: Rate
+    request: ViewRequest
+    kind: str  # "grey" | "rgb"
+    depth_model: str | None  # "ideal" | "noisy" | "stereo" | "xtion" | None
+    stereo_partner: str | None = None  # the right camera's sensor name, for stereo depth
+
+
+class SensorSuite:
+    def __init__(self, world: World, sensors: SensorConfig, *, scenario: str, seed: int) -> None:
+        self.world = world
+        self.config = sensors
+        dt = world.model.opt.timestep
+        self._cameras: dict[str, _Camera] = {}
+        rig = world.config.rig
+        if rig is not None:
+            self._add_rig(rig, dt, sensors)
+        for spec in world.config.cameras:
+            self._add_camera(spec, dt, sensors)
+        self._rngs = {name: rng_for(scenario, seed, name) for name in self._cameras}
+        self._classes = GeomClasses(world.model, world.names.robot)
+        requests = [c.request for c in self._cameras.values()]
+        self.renderer = TiledRenderer(world.model, requests) if requests else None
+        self._odom_rate = Rate(sensors.odometry_rate_hz, dt)
+        self._encoders = self._integrator = None
+        self.robot_spec = ROBOT_SPECS[world.config.robot] if world.config.robot else None
+        if self.robot_spec is not None:
+            self._encoders = WheelEncoders(self.robot_spec, sensors.encoders, rng_for(scenario, seed, "encoders"),
+                                           initial_angles_rad=world.wheel_angles_rad())
+            # The firmware's odometry frame starts at the true spawn pose, so raw odometry and truth compare directly.
+            self._integrator = OdometryIntegrator(self.robot_spec, world.base_pose2d(),
+                                                  ticks_per_rev=self._encoders.ticks_per_rev)
+        self._laser = self._sonar = None
+        if sensors.laser and self.robot_spec is not None:
+            self._laser = Laser(world, LaserParams(), rng_for(scenario, seed, "laser"))
+            self._laser_rate = Rate(sensors.laser_rate_hz, dt)
+        if sensors.sonar and self.robot_spec is not None:
+            self._sonar = SonarRing(world, SonarParams(), rng_for(scenario, seed, "sonar"))
+            self._sonar_rate = Rate(sensors.sonar_rate_hz, dt)
+        self.delivered: dict[str, int] = {name: 0 for name in self.sensor_names()}
+
+    # -- construction -------------------------------------------------------------------------------------------
+    def _add_rig(self, rig: RigConfig, dt: float, sensors: SensorConfig) -> None:
+        for unit in rig.units:
+            has_depth = unit in rig.depth_units
+            stereo = has_depth and rig.depth_model == "stereo"
+            left = f"{unit}/left"
+            self._cameras[left] = _Camera(
+                left, Rate(rig.rate_hz, dt),
+                ViewRequest(self.world.names.cameras[left], rig.width_px, rig.height_px, grey=True,
+                            depth=has_depth and not stereo, segmentation=sensors.truth_segmentation),
+                "grey", rig.depth_model if has_depth else None, f"{unit}/right" if stereo else None)
+            if rig.renders_right(unit):
+                right = f"{unit}/right"
+                self._cameras[right] = _Camera(
+                    right, Rate(rig.rate_hz, dt),
+                    ViewRequest(self.world.names.cameras[right], rig.width_px, rig.height_px, grey=True),
+                    "grey", None)
+
+    def _add_camera(self, spec: CameraSpec, dt: float, sensors: SensorConfig) -> None:
+        self._cameras[spec.name] = _Camera(
+            spec.name, Rate(spec.rate_hz, dt),
+            ViewRequest(self.world.names.cameras[spec.name], spec.width_px, spec.height_px,
+                        grey=spec.kind == "grey", depth=spec.depth, segmentation=sensors.truth_segmentation),
+            spec.kind, "xtion" if spec.depth else None)
+
+    # -- queries ------------------------------------------------------------------------------------------------
+    def sensor_names(self) -> list[str]:
+        names = list(self._cameras)
+        if self._encoders is not None:
+            names.append("odometry")
+        if self._laser is not None:
+            names.append("laser")
+        if self._sonar is not None:
+            names.append("sonar")
+        return names
+
+    def expected(self, steps: int) -> dict[str, int]:
+        """How many captures each sensor owes over `steps` physics steps."""
+        out = {name: cam.rate.expected(steps) for name, cam in self._cameras.items()}
+        if self._encoders is not None:
+            out["odometry"] = self._odom_rate.expected(steps)
+        if self._laser is not None:
+            out["laser"] = self._laser_rate.expected(steps)
+        if self._sonar is not None:
+            out["sonar"] = self._sonar_rate.expected(steps)
+        return out
+
+    def calibration(self) -> dict[str, CameraCalibration]:
+        """Nominal calibration as a calibration file would give it (from the model at rest)."""
+        poses = camera_poses(self.world.model, self.world.data,
+                             {c: self.world.names.cameras[c] for c in self._cameras})
+        T_base_world = np.linalg.inv(self.world.T_world_base()) if self.world.names.base_body else np.eye(4)
+        rig = self.world.config.rig
+        out = {}
+        for name, cam in self._cameras.items():
+            fovy = float(self.world.model.cam_fovy[self.world.camera_id(name)])
+            intr = intrinsics_from_fovy(fovy, width_px=cam.request.width_px, height_px=cam.request.height_px)
+            baseline = rig.baseline_m if (rig is not None and name.endswith("/left")) else None
+            out[name] = CameraCalibration(name, intr, T_base_world @ poses[name], cam.rate.rate_hz, baseline)
+        return out
+
+    def due_cameras(self, step: int) -> list[str]:
+        return [name for name, cam in self._cameras.items() if cam.rate.due(step)]
+
+    # -- capture ------------------------------------------------------------------------------------------------
+    def capture(self, step: int, *, force_truth: bool = False) -> tuple[Observation, Truth | None]:
+        """Read every sensor due at this physics step. Truth comes with any camera frame or odometry sample (or forced)."""
+        world = self.world
+        stamp = world.time_s
+        due = self.due_cameras(step)
+        frames: dict[str, Frame] = {}
+        segmentation: dict[str, np.ndarray] = {}
+        if due and self.renderer is not None:
+            # A stereo unit's right camera runs at the left's rate, so a stereo pair is always due together.
+            by_camera = self.renderer.render(world.data, [self._cameras[n].request.camera for n in due])
+            views = {n: by_camera[self._cameras[n].request.camera] for n in due}
+            # Right cameras first, so stereo matching runs on the same noisy images the robot receives.
+            for name in sorted(due, key=lambda n: not n.endswith("/right")):
+                frames[name] = self._frame(name, views, frames, step, stamp)
+                if views[name].segmentation is not None:
+                    segmentation[name] = views[name].segmentation
+                self.delivered[name] += 1
+        odometry = None
+        if self._encoders is not None and self._odom_rate.due(step):
+            ticks = self._encoders.read(stamp, *world.wheel_angles_rad())
+            odometry = self._integrator.update(ticks)
+            self.delivered["odometry"] += 1
+        ranges: dict[str, RangeScan] = {}
+        if self._laser is not None and self._laser_rate.due(step):
+            ranges["laser"] = self._laser.scan(stamp)
+            self.delivered["laser"] += 1
+        if self._sonar is not None and self._sonar_rate.due(step):
+            ranges["sonar"] = self._sonar.scan(stamp)
+            self.delivered["sonar"] += 1
+        obs = Observation(stamp, step, frames, odometry, ranges)
+        truth = self.truth(step, segmentation) if (frames or odometry or force_truth) else None
+        return obs, truth
+
+    def _frame(self, name: str, views: dict, delivered: dict[str, Frame], step: int, stamp: float) -> Frame:
+        cam = self._cameras[name]
+        view = views[name]
+        rng = self._rngs[name]
+        image = view.image
+        if cam.kind == "grey" and self.config.grey_noise_sigma > 0:
+            image = depth_models.grey_image_noise(image, self.config.grey_noise_sigma, rng)
+        depth = None
+        if cam.depth_model == "ideal":
+            depth = depth_models.ideal_depth(view.depth_m)
+        elif cam.depth_model == "noisy":
+            depth = depth_models.noisy_depth(view.depth_m, self._stereo_params(), rng)
+        elif cam.depth_model == "stereo":
+            depth = depth_models.stereo_depth(image, delivered[cam.stereo_partner].image, self._stereo_params())
+        fovy = float(self.world.model.cam_fovy[self.world.camera_id(name)])  # PTZ zoom changes it at run time
+        intr = intrinsics_from_fovy(fovy, width_px=cam.request.width_px, height_px=cam.request.height_px)
+        if cam.depth_model == "xtion":
+            depth = depth_models.xtion_depth(view.depth_m, intr, rng, self.config.xtion)
+        return Frame(step, stamp, name, intr, image, depth)
+
+    def _stereo_params(self) -> depth_models.StereoParams:
+        if self.config.depth_params is not None:
+            return self.config.depth_params
+        rig = self.world.config.rig
+        return depth_models.StereoParams(focal_px=rig.focal_px, baseline_m=rig.baseline_m)
+
+    def truth(self, step: int, segmentation: dict[str, np.ndarray]) -> Truth:
+        world = self.world
+        has_robot = world.names.base_body is not None
+        return Truth(
+            stamp_s=world.time_s, tick=step,
+            T_world_base=world.T_world_base() if has_robot else None,
+            base_pose=world.base_pose2d() if has_robot else None,
+            T_world_camera=camera_poses(world.model, world.data,
+                                        {c: world.names.cameras[c] for c in self._cameras}),
+            segmentation=segmentation,
+            visibility={name: self._classes.visibility(seg) for name, seg in segmentation.items()},
+            T_world_object=free_body_poses(world.model, world.data, world.names.robot))
+
+    def odometry_reading(self) -> OdometryReading | None:
+        return self._integrator.last if self._integrator is not None else None
+
+    def close(self) -> None:
+        if self.renderer is not None:
+            self.renderer.close()
+            self.renderer = None

@@ -1,0 +1,1 @@
+import os; os.environ.setdefault("MUJOCO_GL", "egl")

@@ -1,0 +1,79 @@
+"""The runner end to end on a short, small-resolution office_loop: result schema, determinism, recording."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from scenarios.loader import load
+from scenarios.runner import run
+
+SHORT = ["duration_s=3", "rig.width_px=80", "rig.height_px=60", "rig.focal_px=61.75",
+         "cameras=[{name: floor, preset: floor_camera}]"]
+
+
+@pytest.fixture(scope="module")
+def short_spec():
+    return load("drive/office_loop", SHORT)
+
+
+def test_result_document_has_the_design_schema(short_spec, tmp_path: Path) -> None:
+    result = run(short_spec, seed=0, out_dir=tmp_path)
+    assert result.error is None, result.traceback
+    doc = json.loads((tmp_path / "metrics.json").read_text())
+    assert doc["scenario"] == "drive/office_loop" and doc["seed"] == 0
+    for key in ("passed", "metrics", "criteria", "sim_s", "wall_s", "frames", "rigbench"):
+        assert key in doc
+    assert doc["sim_s"] == pytest.approx(3.0)
+    # Every sensor delivered what its rate owes over 3 s: 20 Hz rig, 20 Hz floor camera, 50 Hz odometry.
+    assert doc["frames"] == doc["frames_expected"]
+    assert doc["frames"]["front/left"] == 60 and doc["frames"]["floor"] == 60 and doc["frames"]["odometry"] == 150
+    m = doc["metrics"]
+    assert m["frames_ratio_min"] == 1.0
+    assert 0.3 < m["path_length_m"] < 1.5  # accelerating to 0.4 m/s for 3 s
+    assert m["odom_ate_m"] < 0.05 and m["rtf"] > 0
+    names = {c["metric"] for c in doc["criteria"]}
+    assert {"odom_ate_m", "frames_ratio_min"} <= names
+
+
+def test_same_scenario_and_seed_give_identical_metrics(short_spec) -> None:
+    a = run(short_spec, seed=3).metrics
+    b = run(short_spec, seed=3).metrics
+    c = run(short_spec, seed=4).metrics
+    a.pop("rtf"), b.pop("rtf"), c.pop("rtf")
+    assert a == b
+    assert a != c  # the seed drives the encoder noise
+
+
+def test_odometry_with_noise_off_tracks_truth(tmp_path: Path) -> None:
+    spec = load("drive/office_loop", SHORT + ["odometry.scale_error_left=0", "odometry.scale_error_right=0",
+                                              "odometry.slip_sigma=0"])
+    m = run(spec).metrics
+    assert m["odom_ate_m"] < 0.005 and m["odom_endpoint_drift_m"] < 0.01
+
+
+def test_a_failing_run_is_recorded_not_raised(short_spec, tmp_path: Path, monkeypatch) -> None:
+    import scenarios.runner as runner
+
+    def explode(*args, **kwargs):
+        raise RuntimeError("renderer fell over")
+
+    monkeypatch.setattr(runner, "SensorSuite", explode)
+    result = run(short_spec, out_dir=tmp_path)
+    assert result.status == "error" and result.exit_code == 3
+    doc = json.loads((tmp_path / "metrics.json").read_text())
+    assert "renderer fell over" in doc["error"] and "Traceback" in doc["traceback"]
+
+
+def test_rerun_recording_verifies(short_spec, tmp_path: Path) -> None:
+    rrd = tmp_path / "run.rrd"
+    result = run(load("drive/office_loop", SHORT + ["duration_s=1"]), rerun_path=rrd)
+    assert result.error is None, result.traceback
+    assert rrd.stat().st_size > 10_000
+    rerun = shutil.which("rerun") or str(Path(__import__("sys").executable).parent / "rerun")
+    proc = subprocess.run([rerun, "rrd", "verify", str(rrd)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
