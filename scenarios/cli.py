@@ -83,6 +83,24 @@ def run_cmd(
     raise typer.Exit(result.exit_code)
 
 
+@app.command("snapshot")
+def snapshot_cmd(
+    scenario: Annotated[str, typer.Argument(help="scenario name or YAML file")],
+    out: Annotated[Path, typer.Option(help="PNG to write")] = Path("out/snapshot.png"),
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a field: key.sub=value")] = None,
+) -> None:
+    """Render one tick of every camera of a scenario into a labelled PNG."""
+    from scenarios.loader import load
+
+    try:
+        spec = load(scenario, set_ or [])
+    except ScenarioError as exc:
+        _bad_input(exc)
+    from scenarios.snapshot import snapshot
+
+    console.print(f"wrote {snapshot(spec, out)}")
+
+
 @bench_app.command("render")
 def bench_render_cmd(
     json_out: Annotated[bool, typer.Option("--json", help="print the result as JSON")] = False,

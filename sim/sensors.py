@@ -17,7 +17,7 @@ from sim.cameras import CameraSpec
 from sim.conventions import intrinsics_from_fovy
 from sim.ground_truth import GeomClasses, Truth, camera_poses, free_body_poses
 from sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
-from sim.ranges import Laser, LaserParams, SonarRing, SonarParams
+from sim.ranges import Laser, LaserParams, SonarParams, SonarRing, UltrasonicParams, UltrasonicRanges
 from sim.render import TiledRenderer, ViewRequest
 from sim.rig import RigConfig
 from sim.robot_spec import ROBOT_SPECS
@@ -83,6 +83,11 @@ class SensorSuite:
         if sensors.sonar and self.robot_spec is not None:
             self._sonar = SonarRing(world, SonarParams(), rng_for(scenario, seed, "sonar"))
             self._sonar_rate = Rate(sensors.sonar_rate_hz, dt)
+        self._ultrasonic = None
+        if rig is not None and rig.ultrasonic:
+            params = UltrasonicParams(max_range_m=rig.ultrasonic_max_range_m, rate_hz=rig.rate_hz)
+            self._ultrasonic = UltrasonicRanges(world, params, rng_for(scenario, seed, "ultrasonic"))
+            self._ultrasonic_rate = Rate(params.rate_hz, dt)
         self.delivered: dict[str, int] = {name: 0 for name in self.sensor_names()}
 
     # -- construction -------------------------------------------------------------------------------------------
@@ -119,6 +124,8 @@ class SensorSuite:
             names.append("laser")
         if self._sonar is not None:
             names.append("sonar")
+        if self._ultrasonic is not None:
+            names.append("ultrasonic")
         return names
 
     def expected(self, steps: int) -> dict[str, int]:
@@ -130,6 +137,8 @@ class SensorSuite:
             out["laser"] = self._laser_rate.expected(steps)
         if self._sonar is not None:
             out["sonar"] = self._sonar_rate.expected(steps)
+        if self._ultrasonic is not None:
+            out["ultrasonic"] = self._ultrasonic_rate.expected(steps)
         return out
 
     def calibration(self) -> dict[str, CameraCalibration]:
@@ -179,6 +188,9 @@ class SensorSuite:
         if self._sonar is not None and self._sonar_rate.due(step):
             ranges["sonar"] = self._sonar.scan(stamp)
             self.delivered["sonar"] += 1
+        if self._ultrasonic is not None and self._ultrasonic_rate.due(step):
+            ranges.update(self._ultrasonic.scan(stamp))  # one range per Guidance unit: "<unit>/ultrasonic"
+            self.delivered["ultrasonic"] += 1
         obs = Observation(stamp, step, frames, odometry, ranges)
         truth = self.truth(step, segmentation) if (frames or odometry or force_truth) else None
         return obs, truth

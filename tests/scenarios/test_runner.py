@@ -32,6 +32,7 @@ def test_result_document_has_the_design_schema(short_spec, tmp_path: Path) -> No
     # Every sensor delivered what its rate owes over 3 s: 20 Hz rig, 20 Hz floor camera, 50 Hz odometry.
     assert doc["frames"] == doc["frames_expected"]
     assert doc["frames"]["front/left"] == 60 and doc["frames"]["floor"] == 60 and doc["frames"]["odometry"] == 150
+    assert doc["frames"]["ultrasonic"] == 60
     m = doc["metrics"]
     assert m["frames_ratio_min"] == 1.0
     assert 0.3 < m["path_length_m"] < 1.5  # accelerating to 0.4 m/s for 3 s
