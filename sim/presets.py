@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 from sim.cameras import CameraSpec, camera_from_hfov
 
 # Nominal mount height of the floor camera's view geometry is the robot's; the pitch sets the covered floor band.
@@ -35,10 +33,3 @@ def world_camera(name: str, *, pos_m: tuple[float, float, float], yaw_deg: float
     """A fixed surveillance camera."""
     return camera_from_hfov(name, width_px=width_px, height_px=height_px, hfov_deg=hfov_deg, rate_hz=rate_hz,
                             kind=kind, mount="world", pos_m=pos_m, yaw_deg=yaw_deg, pitch_deg=pitch_deg)
-
-
-PRESETS = {"xtion": xtion, "floor_camera": floor_camera, "ptz_vcc50i": ptz_vcc50i}
-
-
-def hfov_deg(spec: CameraSpec) -> float:
-    return math.degrees(2.0 * math.atan(math.tan(math.radians(spec.fovy_deg) / 2.0) * spec.width_px / spec.height_px))

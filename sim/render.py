@@ -409,7 +409,7 @@ class TiledRenderer:
         tiles = self._select(cameras)
         if not tiles:
             return {}
-        m, scn, con, cam = self._model, self._scene, self._con, self._camera
+        m, scn, cam = self._model, self._scene, self._camera
         self._gl.make_current()
 
         cam.fixedcamid = tiles[0].camera_id

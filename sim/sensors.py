@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from algorithms.types import CameraCalibration, Frame, Observation, OdometryReading, RangeScan
+from algorithms.types import CameraCalibration, Frame, Observation, RangeScan
 from sim import depth as depth_models
 from sim.cameras import CameraSpec
 from sim.conventions import intrinsics_from_fovy
@@ -159,8 +159,8 @@ class SensorSuite:
         return [name for name, cam in self._cameras.items() if cam.rate.due(step)]
 
     # -- capture ------------------------------------------------------------------------------------------------
-    def capture(self, step: int, *, force_truth: bool = False) -> tuple[Observation, Truth | None]:
-        """Read every sensor due at this physics step. Truth comes with any camera frame or odometry sample (or forced)."""
+    def capture(self, step: int) -> tuple[Observation, Truth | None]:
+        """Read every sensor due at this physics step. Truth comes with any camera frame or odometry sample."""
         world = self.world
         stamp = world.time_s
         due = self.due_cameras(step)
@@ -192,7 +192,7 @@ class SensorSuite:
             ranges.update(self._ultrasonic.scan(stamp))  # one range per Guidance unit: "<unit>/ultrasonic"
             self.delivered["ultrasonic"] += 1
         obs = Observation(stamp, step, frames, odometry, ranges)
-        truth = self.truth(step, segmentation) if (frames or odometry or force_truth) else None
+        truth = self.truth(step, segmentation) if (frames or odometry) else None
         return obs, truth
 
     def _frame(self, name: str, views: dict, delivered: dict[str, Frame], step: int, stamp: float) -> Frame:
@@ -233,9 +233,6 @@ class SensorSuite:
             segmentation=segmentation,
             visibility={name: self._classes.visibility(seg) for name, seg in segmentation.items()},
             T_world_object=free_body_poses(world.model, world.data, world.names.robot))
-
-    def odometry_reading(self) -> OdometryReading | None:
-        return self._integrator.last if self._integrator is not None else None
 
     def close(self) -> None:
         if self.renderer is not None:
