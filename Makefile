@@ -23,7 +23,9 @@ $(BIN)/.installed: pyproject.toml constraints.txt .ci/system-deps
 	$(BIN)/pip install --quiet -c constraints.txt -e '.[test]'
 	touch $@
 
+# Mesa does not create its cache folder's parents itself.
 setup: $(BIN)/.installed
+	@mkdir -p $(MESA_SHADER_CACHE_DIR) $(XDG_CONFIG_HOME) $(XDG_DATA_HOME)
 
 demo: setup
 	$(BIN)/rigbench run drive/office_loop --out out/demo --rerun out/demo/recording.rrd
