@@ -50,6 +50,8 @@ class Recording:
         self.spec = spec
         self.world = world
         self._every = spec.record.image_every
+        self._seg_every = spec.record.segmentation_every
+        self._depth_every = spec.record.depth_every
         self._frame_count: dict[str, int] = {}
         self._true_xyz: list[np.ndarray] = []
         self._odom_xyz: list[np.ndarray] = []
@@ -129,11 +131,14 @@ class Recording:
             T = truth.T_world_camera[name]
             path = f"/world/cameras/{name}"
             rec.log(path, rr.Transform3D(translation=T[:3, 3], mat3x3=T[:3, :3]))
-            rec.log(f"{path}/image", rr.Image(frame.image, color_model="L" if frame.is_grey else "RGB"))
-            if frame.depth_m is not None:
-                rec.log(f"{path}/depth", rr.DepthImage(frame.depth_m, meter=1.0))
+            # Compressed on the way in: raw frames of a 60 s run would fill about a gigabyte.
+            rec.log(f"{path}/image", rr.Image(frame.image, color_model="L" if frame.is_grey else "RGB").compress(
+                jpeg_quality=85))
+            if frame.depth_m is not None and (n // self._every) % self._depth_every == 0:
+                depth_mm = np.minimum(np.rint(frame.depth_m * 1000.0), 65535).astype(np.uint16)
+                rec.log(f"{path}/depth", rr.DepthImage(depth_mm, meter=1000.0).compress())
             seg = truth.segmentation.get(name)
-            if seg is not None:
+            if seg is not None and (n // self._every) % self._seg_every == 0:
                 rec.log(f"{path}/segmentation", rr.SegmentationImage((seg + 1).astype(np.uint16), opacity=0.4))
             vis = truth.visibility.get(name)
             if vis is not None:

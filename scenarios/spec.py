@@ -111,8 +111,12 @@ class CriterionSpec(_Strict):
 class RecordSpec(_Strict):
     """What a Rerun recording holds (only when one is asked for)."""
 
-    image_every: int = Field(2, ge=1, description="log every n-th camera frame")
+    # Sensor depth is noisy and compresses poorly: it and the segmentation are logged at a fraction of the image rate
+    # so that a 60 s run stays in the tens of megabytes.
+    image_every: int = Field(4, ge=1, description="log every n-th camera frame")
+    depth_every: int = Field(4, ge=1, description="of the logged frames, every n-th gets its depth")
     segmentation: bool = True
+    segmentation_every: int = Field(4, ge=1, description="of the logged frames, every n-th gets its segmentation")
 
 
 class ScenarioSpec(_Strict):
