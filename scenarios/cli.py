@@ -25,9 +25,15 @@ app.add_typer(bench_app, name="bench")
 console = Console(stderr=True)
 
 
-def _bad_input(exc: ScenarioError) -> None:
-    console.print(f"[bold red]error:[/] {exc}", highlight=False)
-    raise typer.Exit(EXIT_BAD_INPUT)
+def _load_or_exit(scenario: str, overrides: list[str] | None):
+    """The validated scenario, or exit 2 with the file and field named (nothing imported or written beyond that)."""
+    from scenarios.loader import load
+
+    try:
+        return load(scenario, overrides or [])
+    except ScenarioError as exc:
+        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
 @app.command("list")
@@ -57,12 +63,7 @@ def run_cmd(
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a field: key.sub=value")] = None,
 ) -> None:
     """Run one scenario and write metrics.json."""
-    from scenarios.loader import load
-
-    try:
-        spec = load(scenario, set_ or [])
-    except ScenarioError as exc:
-        _bad_input(exc)
+    spec = _load_or_exit(scenario, set_)
     from scenarios.runner import run  # the simulator is imported only for valid input
     seed = spec.seed if seed is None else seed
     out = out or Path("out/runs") / spec.name / f"seed_{seed}"
@@ -90,12 +91,7 @@ def snapshot_cmd(
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a field: key.sub=value")] = None,
 ) -> None:
     """Render one tick of every camera of a scenario into a labelled PNG."""
-    from scenarios.loader import load
-
-    try:
-        spec = load(scenario, set_ or [])
-    except ScenarioError as exc:
-        _bad_input(exc)
+    spec = _load_or_exit(scenario, set_)
     from scenarios.snapshot import snapshot
 
     console.print(f"wrote {snapshot(spec, out)}")
