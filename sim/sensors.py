@@ -7,6 +7,7 @@ and the Truth of the same instant (what only the simulator knows), separately.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -76,18 +77,19 @@ class SensorSuite:
             # The firmware's odometry frame starts at the true spawn pose, so raw odometry and truth compare directly.
             self._integrator = OdometryIntegrator(self.robot_spec, world.base_pose2d(),
                                                   ticks_per_rev=self._encoders.ticks_per_rev)
-        self._laser = self._sonar = None
+        # Range devices: (name, rate, read(stamp) -> {scan name: RangeScan}).
+        self._range_devices: list[tuple[str, Rate, Callable[[float], dict[str, RangeScan]]]] = []
         if sensors.laser and self.robot_spec is not None:
-            self._laser = Laser(world, LaserParams(), rng_for(scenario, seed, "laser"))
-            self._laser_rate = Rate(sensors.laser_rate_hz, dt)
+            laser = Laser(world, LaserParams(), rng_for(scenario, seed, "laser"))
+            self._range_devices.append(("laser", Rate(sensors.laser_rate_hz, dt), lambda t: {"laser": laser.scan(t)}))
         if sensors.sonar and self.robot_spec is not None:
-            self._sonar = SonarRing(world, SonarParams(), rng_for(scenario, seed, "sonar"))
-            self._sonar_rate = Rate(sensors.sonar_rate_hz, dt)
-        self._ultrasonic = None
+            sonar = SonarRing(world, SonarParams(), rng_for(scenario, seed, "sonar"))
+            self._range_devices.append(("sonar", Rate(sensors.sonar_rate_hz, dt), lambda t: {"sonar": sonar.scan(t)}))
         if rig is not None and rig.ultrasonic:
             params = UltrasonicParams(max_range_m=rig.ultrasonic_max_range_m, rate_hz=rig.rate_hz)
-            self._ultrasonic = UltrasonicRanges(world, params, rng_for(scenario, seed, "ultrasonic"))
-            self._ultrasonic_rate = Rate(params.rate_hz, dt)
+            # One range per Guidance unit, named "<unit>/ultrasonic".
+            ultrasonic = UltrasonicRanges(world, params, rng_for(scenario, seed, "ultrasonic"))
+            self._range_devices.append(("ultrasonic", Rate(params.rate_hz, dt), ultrasonic.scan))
         self.delivered: dict[str, int] = {name: 0 for name in self.sensor_names()}
 
     # -- construction -------------------------------------------------------------------------------------------
@@ -120,12 +122,7 @@ class SensorSuite:
         names = list(self._cameras)
         if self._encoders is not None:
             names.append("odometry")
-        if self._laser is not None:
-            names.append("laser")
-        if self._sonar is not None:
-            names.append("sonar")
-        if self._ultrasonic is not None:
-            names.append("ultrasonic")
+        names += [name for name, _, _ in self._range_devices]
         return names
 
     def expected(self, steps: int) -> dict[str, int]:
@@ -133,12 +130,7 @@ class SensorSuite:
         out = {name: cam.rate.expected(steps) for name, cam in self._cameras.items()}
         if self._encoders is not None:
             out["odometry"] = self._odom_rate.expected(steps)
-        if self._laser is not None:
-            out["laser"] = self._laser_rate.expected(steps)
-        if self._sonar is not None:
-            out["sonar"] = self._sonar_rate.expected(steps)
-        if self._ultrasonic is not None:
-            out["ultrasonic"] = self._ultrasonic_rate.expected(steps)
+        out.update({name: rate.expected(steps) for name, rate, _ in self._range_devices})
         return out
 
     def calibration(self) -> dict[str, CameraCalibration]:
@@ -182,15 +174,10 @@ class SensorSuite:
             odometry = self._integrator.update(ticks)
             self.delivered["odometry"] += 1
         ranges: dict[str, RangeScan] = {}
-        if self._laser is not None and self._laser_rate.due(step):
-            ranges["laser"] = self._laser.scan(stamp)
-            self.delivered["laser"] += 1
-        if self._sonar is not None and self._sonar_rate.due(step):
-            ranges["sonar"] = self._sonar.scan(stamp)
-            self.delivered["sonar"] += 1
-        if self._ultrasonic is not None and self._ultrasonic_rate.due(step):
-            ranges.update(self._ultrasonic.scan(stamp))  # one range per Guidance unit: "<unit>/ultrasonic"
-            self.delivered["ultrasonic"] += 1
+        for name, rate, read in self._range_devices:
+            if rate.due(step):
+                ranges.update(read(stamp))
+                self.delivered[name] += 1
         obs = Observation(stamp, step, frames, odometry, ranges)
         truth = self.truth(step, segmentation) if (frames or odometry) else None
         return obs, truth
