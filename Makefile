@@ -20,7 +20,7 @@ $(BIN)/.installed: pyproject.toml constraints.txt .ci/system-deps
 	bash .ci/system-deps
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -c constraints.txt -e '.[test]'
+	$(BIN)/pip install --quiet -c constraints.txt -e '.[test,ray]'
 	touch $@
 
 # Mesa does not create its cache folder's parents itself.

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from scenarios.spec import CameraEntry, ScenarioSpec
@@ -66,3 +68,75 @@ def waypoints_xy(spec: ScenarioSpec, world: World) -> np.ndarray:
                        if world.model.site(i).name.startswith(wp))
         return np.array([world.data.site(n).xpos[:2] for n in names])
     return np.asarray(wp, dtype=np.float64)
+
+
+def scene_sites_xy(scene: str) -> dict[str, tuple[float, float]]:
+    """Floor position of every site placed directly in the scene's worldbody (where the named markers live)."""
+    import xml.etree.ElementTree as ET
+
+    from sim.assets import scene_path
+
+    root = ET.parse(scene_path(scene)).getroot()
+    out = {}
+    for worldbody in root.iter("worldbody"):
+        for site in worldbody.findall("site"):
+            pos = [float(v) for v in (site.get("pos") or "0 0 0").split()]
+            out[site.get("name")] = (pos[0], pos[1])
+    return out
+
+
+def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str]) -> tuple:
+    """The scenario's people as sim.people configurations, with this seed's timing and speed jitter applied.
+
+    The jitter has its own random stream (scenario, seed, "people/jitter"), so it never shifts sensor noise."""
+    if not spec.people.persons:
+        return ()
+    from scenarios.selection import resolve_camera
+    from sim import people as P
+    from sim.seeding import rng_for
+
+    sites = scene_sites_xy(spec.world.scene)
+    names = camera_names  # sensor name -> compiled MuJoCo camera name (sim.world.WorldNames.cameras)
+    rng = rng_for(spec.name, seed, "people/jitter")
+    jitter_t, jitter_v = spec.people.timing_jitter_s, spec.people.speed_jitter
+
+    def xy(value):
+        return sites[value] if isinstance(value, str) else (float(value[0]), float(value[1]))
+
+    def camera(name):
+        return names[resolve_camera(spec, name)]
+
+    out = []
+    for person in spec.people.persons:
+        dt = float(rng.uniform(-jitter_t, jitter_t)) if jitter_t > 0 else 0.0
+        scale = 1.0 + (float(rng.uniform(-jitter_v, jitter_v)) if jitter_v > 0 else 0.0)
+        actions = []
+        for a in person.actions:
+            if a.do == "walk":
+                actions.append(P.Walk(to_xy_m=xy(a.to) if a.to is not None else None, speed_m_s=a.speed_m_s * scale,
+                                      to_camera=camera(a.to_camera) if a.to_camera else None,
+                                      distance_m=a.distance_m))
+            elif a.do == "stand":
+                actions.append(P.Stand(a.duration_s))
+            elif a.do == "turn":
+                actions.append(P.Turn(yaw_deg=a.yaw_deg, face_camera=camera(a.face_camera) if a.face_camera else None,
+                                      rate_deg_s=a.rate_deg_s))
+            elif a.do == "raise_hand":
+                actions.append(P.RaiseHand(a.duration_s, side=a.side))
+            elif a.do == "cover_lens":
+                actions.append(P.CoverLens(camera(a.camera), a.duration_s, distance_m=a.distance_m))
+            elif a.do == "wait_until":
+                actions.append(P.WaitUntil(max(0.0, a.t_s + dt)))
+            elif a.do == "loiter":
+                actions.append(P.Loiter(a.duration_s, a.radius_m, speed_m_s=a.speed_m_s * scale))
+            elif a.do == "fall":
+                actions.append(P.Fall(a.duration_s))
+            elif a.do == "pick":
+                actions.append(P.Pick(a.body))
+            elif a.do == "place":
+                actions.append(P.Place(xy(a.to), a.height_m))
+        out.append(P.PersonConfig(name=person.name, start_xy_m=xy(person.start), start_yaw_deg=person.start_yaw_deg,
+                                  height_m=person.height_m, start_s=max(0.0, person.start_s + dt),
+                                  actions=tuple(actions)))
+    return tuple(out)
+

@@ -37,10 +37,15 @@ def _load_or_exit(scenario: str, overrides: list[str] | None):
 
 
 @app.command("list")
-def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios with this tag")] = None) -> None:
-    """Scenarios known (scenarios/suites/**.yaml)."""
+def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios with this tag")] = None,
+             suite: Annotated[Optional[str], typer.Option(help="the runs of this suite (smoke, full, or a "
+                                                          ".suite.yaml file)")] = None) -> None:
+    """Scenarios known (scenarios/suites/**.yaml), or the runs of a suite."""
     from scenarios.loader import load, scenario_names
 
+    if suite is not None:
+        _list_suite(suite)
+        return
     table = Table("scenario", "tags", "duration [s]", "description")
     for name in scenario_names():
         try:
@@ -51,6 +56,34 @@ def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios wit
         if tag and tag not in spec.tags:
             continue
         table.add_row(name, ",".join(spec.tags), f"{spec.duration_s:g}", spec.description.split("\n")[0][:70])
+    Console().print(table)
+
+
+def _list_suite(suite: str) -> None:
+    from scenarios.batch import PlanError, expand, load_suite, suite_names, suite_path
+    from scenarios.loader import load
+
+    try:
+        path = suite_path(suite)
+        if path is None:
+            raise PlanError(f"unknown suite {suite!r}; known: {', '.join(suite_names())}")
+        suite_file = load_suite(path)
+        plan = expand([suite])
+    except PlanError as exc:
+        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    table = Table("scenario", "variant", "seeds", "duration [s]", "overrides",
+                  title=f"suite {suite_file.name}: {len(plan.runs)} runs")
+    groups: dict[tuple[str, str], list] = {}
+    for run in plan.runs:
+        groups.setdefault((run.scenario, run.variant), []).append(run)
+    for (scenario, variant), runs in groups.items():
+        try:
+            duration = f"{load(runs[0].source, runs[0].overrides).duration_s:g}"
+        except ScenarioError as exc:
+            duration = f"[red]invalid: {exc.field}: {exc.message}[/]"
+        table.add_row(scenario, variant or "-", ",".join(str(r.seed) for r in runs), duration,
+                      "\n".join(o if len(o) <= 48 else o[:47] + "…" for o in runs[0].overrides) or "-")
     Console().print(table)
 
 
@@ -82,6 +115,55 @@ def run_cmd(
         console.print(f"[bold red]run failed:[/] {result.error}\n{result.traceback}")
     console.print(f"wrote {out / 'metrics.json'}" + (f" and {rerun}" if rerun else ""))
     raise typer.Exit(result.exit_code)
+
+
+@app.command("batch")
+def batch_cmd(
+    targets: Annotated[list[str], typer.Argument(help="a suite (smoke, full, a .suite.yaml) or scenario names/files")],
+    seeds: Annotated[Optional[str], typer.Option(help="seeds for every run: 0-9, 3, 0,2,5 (default: the suite's)")]
+    = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a field of every run: key.sub=value")]
+    = None,
+    workers: Annotated[Optional[int], typer.Option(min=1, help="runs at once (default: the CPU count)")] = None,
+    engine: Annotated[str, typer.Option(help="local (spawned processes) or ray")] = "local",
+    address: Annotated[Optional[str], typer.Option(help="an existing Ray cluster (host:port or ray://...); "
+                                                   "default: a local Ray on 127.0.0.1")] = None,
+    out: Annotated[Optional[Path], typer.Option(help="output folder (default out/batch/<suite>)")] = None,
+    resume: Annotated[bool, typer.Option("--resume", help="skip runs whose metrics.json exists")] = False,
+    timeout: Annotated[Optional[float], typer.Option(min=0.001, help="seconds a run may take before it is killed "
+                                                     "and recorded as an error")] = None,
+) -> None:
+    """Run many scenarios x seeds in parallel; write metrics.json per run, results table, summary.json, junit.xml.
+
+    Exit codes: 0 all passed, 1 a run failed its criteria, 3 a run errored or timed out, 2 bad input, 130 Ctrl-C.
+    """
+    from scenarios.batch import ENGINES, PlanError, expand, parse_seeds, run_batch
+    from scenarios.batch.ray_engine import RayUnavailableError
+
+    try:
+        if engine not in ENGINES:
+            raise PlanError(f"--engine {engine!r}: expected one of {', '.join(ENGINES)}")
+        if address is not None and engine != "ray":
+            raise PlanError("--address needs --engine ray")
+        plan = expand(targets, seeds=parse_seeds(seeds) if seeds is not None else None, overrides=set_ or [])
+    except PlanError as exc:
+        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    out = out or Path("out/batch") / (plan.suite or "adhoc")
+    workers = workers or os.cpu_count() or 1
+    console.print(f"batch [bold]{plan.suite or 'adhoc'}[/]: {len(plan.runs)} runs on {engine} with {workers} "
+                  f"workers -> {out}", highlight=False)
+    try:
+        outcome = run_batch(plan, out, engine=engine, workers=workers, timeout_s=timeout, address=address,
+                            resume=resume, console=console)
+    except (RayUnavailableError, ConnectionError) as exc:  # Ray not installed, not on loopback, cluster unreachable
+        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    verdict = "interrupted" if outcome.interrupted else "done"
+    console.print(f"{verdict}: {outcome.passed} passed, {outcome.failed} failed, {outcome.errors} errors"
+                  f"{f', {outcome.skipped} resumed' if outcome.skipped else ''} of {outcome.planned} in "
+                  f"{outcome.wall_s:.1f} s; wrote {out}/results.parquet, summary.json, junit.xml", highlight=False)
+    raise typer.Exit(outcome.exit_code)
 
 
 @app.command("snapshot")
@@ -120,6 +202,25 @@ def bench_algorithms_cmd(
     _report(bench_algorithms(frames=frames), json_out)
 
 
+@bench_app.command("batch")
+def bench_batch_cmd(
+    json_out: Annotated[bool, typer.Option("--json", help="print the result as JSON")] = False,
+    suite: Annotated[str, typer.Option(help="suite to run")] = "smoke",
+    seeds: Annotated[Optional[str], typer.Option(help="seeds (default: the suite's)")] = None,
+    ray: Annotated[bool, typer.Option("--ray/--no-ray", help="also run it on a local Ray")] = True,
+) -> None:
+    """Wall time of a suite with 1 and 2 local workers and on Ray: speed-up and per-run overheads."""
+    from scenarios.batch import PlanError, parse_seeds
+    from scenarios.bench_batch import bench_batch
+
+    try:
+        result = bench_batch(suite=suite, seeds=parse_seeds(seeds) if seeds is not None else None, ray=ray)
+    except PlanError as exc:
+        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    _report(result, json_out)
+
+
 def _report(result: dict, json_out: bool) -> None:
     if json_out:
         print(json.dumps(result, indent=2))
@@ -128,6 +229,15 @@ def _report(result: dict, json_out: bool) -> None:
     for k, v in result.items():
         table.add_row(k, f"{v:.4g}" if isinstance(v, float) else str(v))
     Console().print(table)
+
+
+try:  # check, baseline, report (scenarios/cli_gate.py)
+    from scenarios.cli_gate import register as _register_gate  # noqa: E402
+except ModuleNotFoundError as _exc:  # until that module lands
+    if _exc.name != "scenarios.cli_gate":
+        raise
+else:
+    _register_gate(app)
 
 
 def main() -> None:

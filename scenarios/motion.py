@@ -28,11 +28,16 @@ class Motion:
         else:
             self._controller = DriveController(robot)
 
+    def paused(self, t_s: float) -> bool:
+        return any(start <= t_s < start + duration for start, duration in self.spec.pauses)
+
     def update(self, world: World, dt_s: float) -> None:
         if self._follower is not None:
             state = self._follower.step(world.base_pose2d(), dt_s)
         elif self._controller is not None:
-            v, omega = (self.spec.v_m_s, self.spec.omega_rad_s) if self.spec.kind == "velocity" else (0.0, 0.0)
+            # Pauses ramp down and up again through the controller's acceleration limits, as a real stop would.
+            moving = self.spec.kind == "velocity" and not self.paused(world.time_s)
+            v, omega = (self.spec.v_m_s, self.spec.omega_rad_s) if moving else (0.0, 0.0)
             state = self._controller.step(v, omega, dt_s)
         else:
             return

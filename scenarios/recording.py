@@ -11,6 +11,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from algorithms.camera_selection import Selection
 from algorithms.types import Observation
 from scenarios.spec import ScenarioSpec
 from sim.ground_truth import GeomClasses, Truth
@@ -32,15 +33,32 @@ def _rgba_u8(model: mujoco.MjModel, g: int) -> np.ndarray:
     return (np.clip(rgba, 0, 1) * 255).astype(np.uint8)
 
 
-def blueprint(cameras: list[str]) -> rrb.Blueprint:
+def blueprint(cameras: list[str], selection_cameras: tuple[str, ...] = ()) -> rrb.Blueprint:
     views = [rrb.Spatial2DView(name=c, origin=f"/world/cameras/{c}") for c in cameras]
+    right = rrb.Grid(*views) if views else rrb.TextDocumentView(name="summary", origin="/summary")
+    if selection_cameras:
+        # Camera selection: the method's main camera beside the oracle's best, each camera's visible static world,
+        # and the queue histograms of paper 000 (scrub the timeline to watch them change, as in its Fig. 4 and 6).
+        right = rrb.Vertical(
+            right,
+            rrb.Horizontal(
+                rrb.TimeSeriesView(name="main camera vs oracle", origin="/metrics/selection"),
+                rrb.TimeSeriesView(name="visible static world", origin="/metrics/visibility"),
+                rrb.TimeSeriesView(name="oracle score", origin="/metrics/oracle")),
+            rrb.Horizontal(*[rrb.BarChartView(name=f"histogram {c}", origin=f"/selection/histograms/{c}")
+                             for c in selection_cameras]),
+            row_shares=[3, 2, 1])
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(rrb.Spatial3DView(name="world", origin="/world"),
                          rrb.TimeSeriesView(name="metrics", origin="/metrics"), row_shares=[3, 1]),
-            rrb.Grid(*views) if views else rrb.TextDocumentView(name="summary", origin="/summary"),
-            column_shares=[3, 2]),
+            right, column_shares=[2, 3]),
         rrb.TimePanel(state="collapsed"))
+
+
+STATIC_COLOUR = [40, 220, 90]  # static features (|flow| < V_min)
+MOVING_COLOUR = [240, 60, 40]
+MAIN_COLOUR = [255, 210, 0]
 
 
 class Recording:
@@ -57,7 +75,10 @@ class Recording:
         self._odom_xyz: list[np.ndarray] = []
         self._calibration = suite.calibration()
         self.rec = rr.RecordingStream("rigbench", recording_id=f"{spec.name}")
-        self.rec.save(str(self.path), default_blueprint=blueprint(list(self._calibration)))
+        from scenarios.selection import selection_cameras
+
+        self._selection_cameras = selection_cameras(spec) if spec.selection is not None else ()
+        self.rec.save(str(self.path), default_blueprint=blueprint(list(self._calibration), self._selection_cameras))
         self._log_static()
 
     def _log_static(self) -> None:
@@ -143,6 +164,26 @@ class Recording:
             vis = truth.visibility.get(name)
             if vis is not None:
                 rec.log(f"/metrics/visibility/{name}", rr.Scalars(vis.static_fraction))
+
+    def log_selection(self, selection: Selection, series: dict[str, float]) -> None:
+        """The method's view of this tick: static and moving features on each image, the main camera framed, the
+        queue histograms. (The main camera and the oracle's best index, as series, come with `log`.)"""
+        rec = self.rec
+        debug = selection.debug or {}
+        static_px, moving_px = debug.get("static_px", {}), debug.get("moving_px", {})
+        for c in self._selection_cameras:
+            path = f"/world/cameras/{c}/image"
+            if c in static_px:
+                rec.log(f"{path}/static_features", rr.Points2D(static_px[c], colors=STATIC_COLOUR, radii=1.5))
+                rec.log(f"{path}/moving_features", rr.Points2D(moving_px[c], colors=MOVING_COLOUR, radii=1.5))
+            k = self._calibration[c].intrinsics
+            if c == selection.main_camera:
+                rec.log(f"{path}/main", rr.Boxes2D(mins=[2, 2], sizes=[k.width_px - 4, k.height_px - 4],
+                                                   colors=MAIN_COLOUR, labels="main", radii=2.0))
+            else:
+                rec.log(f"{path}/main", rr.Clear(recursive=False))
+        for c, hist in debug.get("histograms", {}).items():
+            rec.log(f"/selection/histograms/{c}", rr.BarChart(np.asarray(hist, dtype=np.float64)))
 
     def log_metrics(self, metrics: dict[str, float]) -> None:
         rec = self.rec

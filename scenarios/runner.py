@@ -8,19 +8,21 @@ from __future__ import annotations
 
 import time
 import traceback
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from scenarios import __version__
 from scenarios.atomic import write_json
-from scenarios.build import sensor_config, waypoints_xy, world_config
+from scenarios.build import people_configs, sensor_config, waypoints_xy, world_config
 from scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RUN_ERROR
 from scenarios.motion import Motion
-from scenarios.scoring import SCORERS
+from scenarios.scoring import make_scorer
 from scenarios.spec import ScenarioSpec, compare
+from scenarios.selection import SelectionHost
+from sim.seeding import rng_for
 from sim.sensors import SensorSuite
-from sim.world import World
+from sim.world import World, compile_mjcf, compose
 
 CONTROL_RATE_HZ = 50.0
 
@@ -99,12 +101,25 @@ def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = N
 def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | None,
               rerun_path: Path | None) -> None:
     recording = None
-    world = World.build(world_config(spec))
-    suite = SensorSuite(world, sensor_config(spec, segmentation=rerun_path is not None and spec.record.segmentation),
-                        scenario=spec.name, seed=seed)
+    config = world_config(spec)
+    root, names = compose(config)
+    persons = people_configs(spec, seed, names.cameras)
+    if persons:
+        from sim.people import People, attach_people
+
+        attach_people(persons)(root)
+    world = World(compile_mjcf(root), names, config)
+    selecting = spec.scorer in ("camera_switch", "camera_select")
+    # Selection oracles read every camera's segmentation, true depth and clean image.
+    sensors = sensor_config(spec, segmentation=selecting or (rerun_path is not None and spec.record.segmentation))
+    if selecting:
+        sensors = replace(sensors, truth_depth=spec.scorer == "camera_switch")
+    suite = SensorSuite(world, sensors, scenario=spec.name, seed=seed)
     try:
+        people = People(world.model, world.data, persons, rng_for(spec.name, seed, "people")) if persons else None
         motion = Motion(spec.motion, world, waypoints_xy(spec, world) if spec.motion.kind == "waypoints" else None)
-        scorer = SCORERS[spec.scorer]()
+        host = SelectionHost(spec) if spec.selection is not None else None
+        scorer = make_scorer(spec, world, suite, out_dir)
         if rerun_path is not None:
             from scenarios.recording import Recording  # rerun is only imported when a recording is asked for
 
@@ -115,11 +130,16 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
         for step in range(steps):
             if step % control_every == 0:
                 motion.update(world, control_every * dt)
+            if people is not None:
+                people.update(world.time_s)
             obs, truth = suite.capture(step)
+            selection = host.step(obs) if host is not None else None
             if truth is not None:
-                series = scorer.observe(obs, truth)
+                series = scorer.observe(obs, truth, selection)
                 if recording is not None:
                     recording.log(obs, truth, series)
+                    if selection is not None:
+                        recording.log_selection(selection, series)
             world.step()
         metrics = scorer.finish()
         metrics.update(motion.metrics())

@@ -6,7 +6,7 @@ Every model forbids unknown keys, so a typo is an error naming the field, never 
 from __future__ import annotations
 
 import re
-from typing import Literal
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
@@ -68,11 +68,15 @@ class MotionSpec(_Strict):
     v_m_s: float = 0.0
     omega_rad_s: float = 0.0
     tolerance_m: float = Field(0.15, gt=0)
+    # (start_s, duration_s): the robot stands still for a while, e.g. paper 000's 2 s stop at an obstruction.
+    pauses: tuple[tuple[float, float], ...] = ()
 
     @model_validator(mode="after")
     def _needs_waypoints(self) -> "MotionSpec":
         if self.kind == "waypoints" and not self.waypoints:
             raise ValueError("motion.kind 'waypoints' needs motion.waypoints (a list of [x, y] or a site prefix)")
+        if self.pauses and self.kind != "velocity":
+            raise ValueError("motion.pauses applies to motion.kind 'velocity' only")
         return self
 
 
@@ -91,6 +95,140 @@ class SensorsSpec(_Strict):
     sonar_rate_hz: float = Field(10.0, gt=0)
     grey_noise_sigma: float = Field(1.0, ge=0)
     segmentation: bool = False
+
+
+# -- people: a script of actions, each a mapping with `do:` naming it ------------------------------------------------
+XY = Union[tuple[float, float], str]  # a point on the floor, or the name of a site of the scene
+
+
+class WalkSpec(_Strict):
+    """Walk (or run, from about 2 m/s) in a straight line to a point, or up to a camera of the rig."""
+
+    do: Literal["walk"]
+    to: XY | None = None
+    to_camera: str | None = Field(None, description="a camera sensor name (front/left) or a rig unit (front)")
+    distance_m: float = Field(0.6, gt=0, description="with to_camera: stop this far in front of the lens")
+    speed_m_s: float = Field(1.2, gt=0, le=6.0)
+
+    @model_validator(mode="after")
+    def _one_target(self) -> "WalkSpec":
+        if (self.to is None) == (self.to_camera is None):
+            raise ValueError("walk needs exactly one of `to` (a point or site) and `to_camera`")
+        return self
+
+
+class StandSpec(_Strict):
+    do: Literal["stand"]
+    duration_s: float = Field(gt=0)
+
+
+class TurnSpec(_Strict):
+    do: Literal["turn"]
+    yaw_deg: float | None = None
+    face_camera: str | None = None
+    rate_deg_s: float = Field(90.0, gt=0)
+
+
+class RaiseHandSpec(_Strict):
+    do: Literal["raise_hand"]
+    duration_s: float = Field(gt=0)
+    side: Literal["left", "right"] = "right"
+
+
+class CoverLensSpec(_Strict):
+    """Hold a hand-sized occluder just in front of a camera's lens."""
+
+    do: Literal["cover_lens"]
+    camera: str
+    duration_s: float = Field(gt=0)
+    distance_m: float = Field(0.03, gt=0, le=0.5)
+
+
+class WaitUntilSpec(_Strict):
+    do: Literal["wait_until"]
+    t_s: float = Field(ge=0)
+
+
+class LoiterSpec(_Strict):
+    do: Literal["loiter"]
+    duration_s: float = Field(gt=0)
+    radius_m: float = Field(1.0, gt=0)
+    speed_m_s: float = Field(0.5, gt=0)
+
+
+class FallSpec(_Strict):
+    do: Literal["fall"]
+    duration_s: float = Field(1.0, gt=0)
+
+
+class PickSpec(_Strict):
+    do: Literal["pick"]
+    body: str
+
+
+class PlaceSpec(_Strict):
+    do: Literal["place"]
+    to: XY
+    height_m: float = Field(0.8, ge=0)
+
+
+ActionSpec = Annotated[Union[WalkSpec, StandSpec, TurnSpec, RaiseHandSpec, CoverLensSpec, WaitUntilSpec, LoiterSpec,
+                             FallSpec, PickSpec, PlaceSpec], Field(discriminator="do")]
+
+
+class PersonSpec(_Strict):
+    name: str = Field(pattern=r"^[A-Za-z0-9_]+$")
+    start: XY
+    start_yaw_deg: float = 0.0
+    start_s: float = Field(0.0, ge=0, description="the script starts then (standing still before)")
+    height_m: float = Field(1.75, gt=1.0, lt=2.2)
+    actions: tuple[ActionSpec, ...] = ()
+
+
+class PeopleSpec(_Strict):
+    persons: tuple[PersonSpec, ...] = ()
+    # The seed moves every person's start and stretches their speeds a little, so that no method passes by the luck
+    # of one timing: start_s += U(-timing_jitter_s, +timing_jitter_s); speeds *= 1 + U(-speed_jitter, +speed_jitter).
+    timing_jitter_s: float = Field(0.0, ge=0)
+    speed_jitter: float = Field(0.0, ge=0, lt=0.5)
+
+
+# -- camera selection: the method under test, and the oracle it is scored against -----------------------------------
+SELECTION_METHODS = {
+    "velocity_map": "algorithms.camera_selection:VelocityMapSelector",  # paper 000
+    "feature_lifetime": "algorithms.camera_selection:FeatureLifetimeSelector",  # paper 001
+    "keep_main": "algorithms.camera_selection:KeepMain",
+    "most_features": "algorithms.camera_selection:MostFeatures",
+}
+
+
+class SelectionSpec(_Strict):
+    """The camera-selection method: a registered name (SELECTION_METHODS) or an import path `pkg.module:callable`."""
+
+    method: str = "velocity_map"
+    params: dict[str, Any] = Field(default_factory=dict)
+    cameras: tuple[str, ...] | None = Field(None, description="sensor names or rig units; default: every rig unit "
+                                            "(its left camera), else every scene camera")
+    main_camera: str = "front"
+
+    @property
+    def import_path(self) -> str:
+        return SELECTION_METHODS.get(self.method, self.method)
+
+
+class OracleSpec(_Strict):
+    """How ground truth ranks the cameras (scenarios/oracle.py has the definitions)."""
+
+    v_min_px: float = Field(1.0, gt=0, description="px/frame: true image motion below this counts as static")
+    window_s: float | None = Field(None, gt=0, description="default: the method's window_s, else 2 s")
+    stride_px: int = Field(4, ge=1, le=32)
+    onset_dynamic_fraction: float = Field(0.5, gt=0, le=1)
+    lost_static_fraction: float = Field(0.3, gt=0, le=1)
+    false_window_s: float = Field(2.0, gt=0)
+    segment_s: float | None = Field(None, gt=0, description="camera_select: default the method's segment_s, else 2 s")
+    min_speed_px: float = Field(2.0, ge=0, description="camera_select: objects faster than this count as moving")
+    objects: tuple[str, ...] = ("ball", "green_box")
+    template_object: str | None = "target_brick"
 
 
 class CriterionSpec(_Strict):
@@ -131,7 +269,10 @@ class ScenarioSpec(_Strict):
     motion: MotionSpec = MotionSpec()
     odometry: OdometrySpec = OdometrySpec()
     sensors: SensorsSpec = SensorsSpec()
-    scorer: Literal["drive"] = "drive"
+    people: PeopleSpec = PeopleSpec()
+    selection: SelectionSpec | None = None
+    oracle: OracleSpec = OracleSpec()
+    scorer: Literal["drive", "camera_switch", "camera_select"] = "drive"
     criteria: tuple[CriterionSpec, ...] = ()
     record: RecordSpec = RecordSpec()
 

@@ -7,7 +7,8 @@ an occupancy grid rasterised from the collision geometry.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import mujoco
 import numpy as np
@@ -15,6 +16,7 @@ import numpy.typing as npt
 
 from algorithms.types import Pose2D
 from sim.conventions import T_world_cvcamera
+from sim.people import person_of_body
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -24,7 +26,8 @@ class CameraVisibility:
     static_fraction: float  # the static world (scene geometry)
     dynamic_fraction: float  # people and other moving things (not the robot itself)
     self_fraction: float  # the robot carrying the camera
-    occluder: str | None  # the moving thing covering most of the image, if any
+    occluder: str | None  # the moving thing (actor) covering most of the image, if any
+    actors: Mapping[str, float] = field(default_factory=dict)  # per moving thing (actor name): its pixel fraction
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -37,10 +40,23 @@ class Truth:
     segmentation: Mapping[str, npt.NDArray[np.int32]]  # sensor name -> (H, W) geom id, -1 background
     visibility: Mapping[str, CameraVisibility]
     T_world_object: Mapping[str, npt.NDArray[np.float64]]  # body name -> (4, 4), for free bodies not the robot
+    # Noise-free renders, only when the suite is asked for them (oracles): sensor name -> (H, W) metres along the
+    # optical axis (0 where nothing is within the far plane), and the clean image before any sensor noise.
+    depth_m: Mapping[str, npt.NDArray[np.float32]] = field(default_factory=dict)
+    image_clean: Mapping[str, npt.NDArray[np.uint8]] = field(default_factory=dict)
+    # sensor name -> (H, W) bool: the pixel shows static scene geometry (with segmentation only)
+    static_mask: Mapping[str, npt.NDArray[np.bool_]] = field(default_factory=dict)
+
+
+def actor_name(body_name: str, mocap: bool) -> str:
+    """The actor a moving root body belongs to: the parts of a person are mocap bodies named
+    `person.<name>.<part>` (sim.people), grouped as `person.<name>`; any other moving body is its own actor."""
+    person = person_of_body(body_name) if mocap else None
+    return f"person.{person}" if person is not None else body_name
 
 
 class GeomClasses:
-    """Which geoms are static world, which belong to the robot, and which to moving things (keyed by root body)."""
+    """Which geoms are static world, which belong to the robot, and which to moving things (grouped into actors)."""
 
     STATIC, ROBOT, DYNAMIC = 0, 1, 2
 
@@ -60,6 +76,15 @@ class GeomClasses:
         self.cls = cls
         self.root_body = root
         self.root_names = [model.body(i).name for i in range(model.nbody)]
+        actors = sorted({actor_name(self.root_names[r], model.body_mocapid[r] >= 0)
+                         for r, c in zip(root, cls) if c == self.DYNAMIC})
+        self.actor_names = actors
+        index = {name: i for i, name in enumerate(actors)}
+        actor_of_geom = np.full(model.ngeom, -1, np.int32)
+        for g in np.flatnonzero(cls == self.DYNAMIC):
+            r = root[g]
+            actor_of_geom[g] = index[actor_name(self.root_names[r], model.body_mocapid[r] >= 0)]
+        self.actor_of_geom = actor_of_geom
         # LUT over geom id + 1 so that -1 (background) maps to index 0.
         self._lut = np.concatenate([[self.STATIC], cls]).astype(np.int8)
 
@@ -73,11 +98,16 @@ class GeomClasses:
         dyn_mask = classes == self.DYNAMIC
         dynamic = float(np.count_nonzero(dyn_mask)) / n
         occluder = None
+        actors: dict[str, float] = {}
         if dynamic > 0:
-            roots = self.root_body[ids[dyn_mask]]
-            values, counts = np.unique(roots, return_counts=True)
-            occluder = self.root_names[int(values[np.argmax(counts)])]
-        return CameraVisibility(static, dynamic, robot, occluder)
+            values, counts = np.unique(self.actor_of_geom[ids[dyn_mask]], return_counts=True)
+            actors = {self.actor_names[int(v)]: float(c) / n for v, c in zip(values, counts)}
+            occluder = self.actor_names[int(values[np.argmax(counts)])]
+        return CameraVisibility(static, dynamic, robot, occluder, MappingProxyType(actors))
+
+    def static_mask(self, segmentation: npt.NDArray[np.int32]) -> npt.NDArray[np.bool_]:
+        """Pixels showing static scene geometry (background excluded)."""
+        return (self._lut[segmentation + 1] == self.STATIC) & (segmentation >= 0)
 
 
 def camera_poses(model: mujoco.MjModel, data: mujoco.MjData,

@@ -41,6 +41,8 @@ class SensorConfig:
     depth_params: depth_models.StereoParams | None = None  # None: derived from the rig
     xtion: depth_models.XtionParams = field(default_factory=depth_models.XtionParams)
     truth_segmentation: bool = False  # render segmentation for the scorer / recording
+    # Render noise-free depth of every camera and keep the clean images, for oracles that need the true image motion.
+    truth_depth: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -101,7 +103,8 @@ class SensorSuite:
             self._cameras[left] = _Camera(
                 left, Rate(rig.rate_hz, dt),
                 ViewRequest(self.world.names.cameras[left], rig.width_px, rig.height_px, grey=True,
-                            depth=has_depth and not stereo, segmentation=sensors.truth_segmentation),
+                            depth=(has_depth and not stereo) or sensors.truth_depth,
+                            segmentation=sensors.truth_segmentation),
                 "grey", rig.depth_model if has_depth else None, f"{unit}/right" if stereo else None)
             if rig.renders_right(unit):
                 right = f"{unit}/right"
@@ -114,7 +117,8 @@ class SensorSuite:
         self._cameras[spec.name] = _Camera(
             spec.name, Rate(spec.rate_hz, dt),
             ViewRequest(self.world.names.cameras[spec.name], spec.width_px, spec.height_px,
-                        grey=spec.kind == "grey", depth=spec.depth, segmentation=sensors.truth_segmentation),
+                        grey=spec.kind == "grey", depth=spec.depth or sensors.truth_depth,
+                        segmentation=sensors.truth_segmentation),
             spec.kind, "xtion" if spec.depth else None)
 
     # -- queries ------------------------------------------------------------------------------------------------
@@ -158,6 +162,8 @@ class SensorSuite:
         due = self.due_cameras(step)
         frames: dict[str, Frame] = {}
         segmentation: dict[str, np.ndarray] = {}
+        clean: dict[str, np.ndarray] = {}
+        true_depth: dict[str, np.ndarray] = {}
         if due and self.renderer is not None:
             # A stereo unit's right camera runs at the left's rate, so a stereo pair is always due together.
             by_camera = self.renderer.render(world.data, [self._cameras[n].request.camera for n in due])
@@ -167,6 +173,10 @@ class SensorSuite:
                 frames[name] = self._frame(name, views, frames, step, stamp)
                 if views[name].segmentation is not None:
                     segmentation[name] = views[name].segmentation
+                if self.config.truth_depth:
+                    clean[name] = views[name].image
+                    if views[name].depth_m is not None:
+                        true_depth[name] = views[name].depth_m
                 self.delivered[name] += 1
         odometry = None
         if self._encoders is not None and self._odom_rate.due(step):
@@ -179,7 +189,7 @@ class SensorSuite:
                 ranges.update(read(stamp))
                 self.delivered[name] += 1
         obs = Observation(stamp, step, frames, odometry, ranges)
-        truth = self.truth(step, segmentation) if (frames or odometry) else None
+        truth = self.truth(step, segmentation, true_depth, clean) if (frames or odometry) else None
         return obs, truth
 
     def _frame(self, name: str, views: dict, delivered: dict[str, Frame], step: int, stamp: float) -> Frame:
@@ -208,7 +218,8 @@ class SensorSuite:
         rig = self.world.config.rig
         return depth_models.StereoParams(focal_px=rig.focal_px, baseline_m=rig.baseline_m)
 
-    def truth(self, step: int, segmentation: dict[str, np.ndarray]) -> Truth:
+    def truth(self, step: int, segmentation: dict[str, np.ndarray], depth_m: dict[str, np.ndarray] | None = None,
+              image_clean: dict[str, np.ndarray] | None = None) -> Truth:
         world = self.world
         has_robot = world.names.base_body is not None
         return Truth(
@@ -219,7 +230,13 @@ class SensorSuite:
                                         {c: world.names.cameras[c] for c in self._cameras}),
             segmentation=segmentation,
             visibility={name: self._classes.visibility(seg) for name, seg in segmentation.items()},
-            T_world_object=free_body_poses(world.model, world.data, world.names.robot))
+            T_world_object=free_body_poses(world.model, world.data, world.names.robot),
+            depth_m=depth_m or {}, image_clean=image_clean or {},
+            static_mask={name: self._classes.static_mask(seg) for name, seg in segmentation.items()})
+
+    @property
+    def classes(self) -> GeomClasses:
+        return self._classes
 
     def close(self) -> None:
         if self.renderer is not None:

@@ -27,7 +27,7 @@ class DriveScorer:
         self.heading_true: list[float] = []
         self.heading_odom: list[float] = []
 
-    def observe(self, obs: Observation, truth: Truth) -> dict[str, float]:
+    def observe(self, obs: Observation, truth: Truth, selection: object = None) -> dict[str, float]:
         """Per-tick series (for the recording): the current odometry error."""
         if obs.odometry is None or truth.T_world_base is None:
             return {}

@@ -1,0 +1,237 @@
+"""A batch plan: suite (or scenario files) x seeds x overrides, expanded into runs with stable ids.
+
+Nothing here loads a scenario: a file that fails to load is an errored run, found by the worker that runs it,
+not a reason to abort the plan. Only bad command-line input (an unknown suite, bad seed syntax, a bad suite file)
+raises PlanError, which the CLI turns into exit code 2.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from scenarios.atomic import write_json
+
+# scenarios.loader imports the simulator (and so mujoco): it is imported inside the functions that need it, so that
+# a spawned or Ray worker can unpickle a PlannedRun and set MUJOCO_GL before mujoco is first imported.
+SUITES_DIR = Path(__file__).resolve().parents[1] / "suites"
+
+SUITE_SUFFIX = ".suite.yaml"
+_SAFE = re.compile(r"[^A-Za-z0-9._-]+")
+_MAX_VARIANT_CHARS = 96
+
+
+class PlanError(ValueError):
+    """Bad batch input (unknown suite, bad --seeds, invalid suite file). Exit code 2."""
+
+
+class SuiteEntry(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    scenario: str = Field(description="scenario name (drive/office_loop) or a YAML file relative to the suite file")
+    set: tuple[str, ...] = ()
+    seeds: tuple[int, ...] | None = None
+
+
+class SuiteFile(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    name: str
+    description: str = ""
+    seeds: tuple[int, ...] = (0,)
+    runs: tuple[SuiteEntry, ...] = Field(min_length=1)
+
+
+@dataclass(frozen=True, slots=True)
+class PlannedRun:
+    """One run of a batch. `source` is what scenarios.loader.load is given (a name or a file path)."""
+
+    run_id: str
+    scenario: str
+    seed: int
+    variant: str
+    overrides: tuple[str, ...]  # effective `key=value` assignments, in the order they are applied
+    source: str
+
+    @property
+    def parameters(self) -> dict[str, str]:
+        """The overrides as {key: raw value}, as `rigbench run` records them in metrics.json."""
+        return dict(o.split("=", 1) for o in self.overrides)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"run_id": self.run_id, "scenario": self.scenario, "seed": self.seed, "variant": self.variant,
+                "overrides": list(self.overrides), "source": self.source}
+
+
+@dataclass(frozen=True, slots=True)
+class Plan:
+    suite: str | None
+    runs: tuple[PlannedRun, ...]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"suite": self.suite, "runs": [r.to_json() for r in self.runs]}
+
+    def write(self, out_dir: Path) -> None:
+        write_json(Path(out_dir) / "plan.json", self.to_json())
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    """`0-9`, `3`, `0,2,5` or `0-4,7` -> sorted distinct seeds. Raises PlanError on anything else."""
+    seeds: set[int] = set()
+    for part in text.split(","):
+        part = part.strip()
+        m = re.fullmatch(r"(\d+)(?:-(\d+))?", part)
+        if not m:
+            raise PlanError(f"--seeds: {part!r} is not a seed or a range; expected e.g. 0-9, 3 or 0,2,5")
+        lo = int(m.group(1))
+        hi = int(m.group(2)) if m.group(2) is not None else lo
+        if hi < lo:
+            raise PlanError(f"--seeds: range {part!r} runs backwards; write {hi}-{lo}")
+        seeds.update(range(lo, hi + 1))
+    return tuple(sorted(seeds))
+
+
+def effective_overrides(overrides: Sequence[str]) -> tuple[str, ...]:
+    """Later assignments to the same key win (as the loader applies them); keeps first-seen key order."""
+    by_key: dict[str, str] = {}
+    for item in overrides:
+        if "=" not in item:
+            raise PlanError(f"--set {item!r}: an override must look like key.subkey=value")
+        key, value = item.split("=", 1)
+        by_key.pop(key.strip(), None)
+        by_key[key.strip()] = value.strip()
+    return tuple(f"{k}={v}" for k, v in by_key.items())
+
+
+def variant_slug(overrides: Sequence[str]) -> str:
+    """A short, stable, filesystem-safe name for a set of overrides ("" for none).
+
+    `rig.rate_hz=10` -> `rig.rate_hz-10`; several are joined with `_` in key order. A value that is not a plain
+    word or number (a list, a mapping) is left out and only its key kept; then, or when the slug is long, a hash of
+    the exact overrides is appended, so two different variants never share a name.
+    """
+    if not overrides:
+        return ""
+    canonical = sorted(overrides)
+    parts, lossy = [], False
+    for item in canonical:
+        key, value = item.split("=", 1)
+        if _SAFE.search(key):
+            key, lossy = _SAFE.sub("-", key), True
+        if value and not _SAFE.search(value) and len(value) <= 24:
+            parts.append(f"{key}-{value}")
+        else:
+            parts.append(key)
+            lossy = True
+    slug = "_".join(parts)
+    if lossy or len(slug) > _MAX_VARIANT_CHARS:
+        digest = hashlib.sha1(json.dumps(canonical).encode()).hexdigest()[:8]
+        slug = slug[:_MAX_VARIANT_CHARS - 9].rstrip("-_.") + "-" + digest
+    return slug
+
+
+def run_id(scenario: str, seed: int, variant: str) -> str:
+    base = f"{_SAFE.sub('-', scenario.replace('/', '__'))}/seed_{seed}"
+    return f"{base}__{variant}" if variant else base
+
+
+def suite_names() -> list[str]:
+    return sorted(p.name[: -len(SUITE_SUFFIX)] for p in SUITES_DIR.glob(f"*{SUITE_SUFFIX}"))
+
+
+def suite_path(name_or_path: str) -> Path | None:
+    """The suite file for a suite name (`smoke`) or a path ending in .suite.yaml; None when it is neither."""
+    path = Path(name_or_path)
+    if name_or_path.endswith(SUITE_SUFFIX):
+        if not path.is_file():
+            raise PlanError(f"suite file {name_or_path!r} does not exist")
+        return path
+    candidate = SUITES_DIR / f"{name_or_path}{SUITE_SUFFIX}"
+    return candidate if candidate.is_file() else None
+
+
+def load_suite(path: Path) -> SuiteFile:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise PlanError(f"{path}: not valid YAML: {exc}") from None
+    try:
+        return SuiteFile.model_validate(data or {})
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        raise PlanError(f"{path}: {where}: {err['msg']} (got {err.get('input')!r})"[:400]) from None
+
+
+def _scenario_ref(ref: str, base_dir: Path | None) -> tuple[str, str]:
+    """(scenario name, loader source) for a scenario name or a YAML file, without validating the file.
+
+    A file's name is its `name:` field when that reads as a string (so run ids match `rigbench run`), else its stem.
+    """
+    path = Path(ref)
+    if base_dir is not None and not path.is_absolute() and path.suffix in (".yaml", ".yml"):
+        path = base_dir / path
+    if path.suffix in (".yaml", ".yml"):
+        if not path.is_file():
+            raise PlanError(f"scenario file {str(path)!r} does not exist")
+        try:
+            data = yaml.safe_load(path.read_text())
+            name = data.get("name") if isinstance(data, dict) else None
+        except yaml.YAMLError:
+            name = None
+        return (name if isinstance(name, str) and name.strip() else path.stem), str(path)
+    from scenarios.loader import scenario_names
+
+    if ref not in scenario_names():
+        raise PlanError(f"{ref!r} is neither a suite ({', '.join(suite_names()) or 'none'}) nor a scenario "
+                        f"name or YAML file; `rigbench list` shows the scenarios")
+    return ref, ref
+
+
+def expand(targets: Sequence[str], *, seeds: Sequence[int] | None = None,
+           overrides: Sequence[str] = ()) -> Plan:
+    """Expand suites and scenario files into runs, sorted by run id.
+
+    Args:
+      targets: suite names or .suite.yaml files, scenario names or YAML files (in any mix).
+      seeds: replaces every suite's and entry's seeds when given; scenarios named directly default to seed 0.
+      overrides: `key=value` assignments applied to every run after the suite entry's own `set`.
+
+    Raises:
+      PlanError: on unknown names, missing files, bad suite files, or two runs with the same id.
+    """
+    if not targets:
+        raise PlanError("name a suite or at least one scenario")
+    entries: list[tuple[str, str, tuple[int, ...], tuple[str, ...]]] = []
+    suites: list[str] = []
+    for target in targets:
+        path = suite_path(target)
+        if path is not None:
+            suite = load_suite(path)
+            suites.append(suite.name)
+            for entry in suite.runs:
+                name, source = _scenario_ref(entry.scenario, path.parent)
+                entry_seeds = tuple(seeds) if seeds is not None else (entry.seeds or suite.seeds)
+                entries.append((name, source, entry_seeds, tuple(entry.set) + tuple(overrides)))
+        else:
+            name, source = _scenario_ref(target, None)
+            entries.append((name, source, tuple(seeds) if seeds is not None else (0,), tuple(overrides)))
+    runs: dict[str, PlannedRun] = {}
+    for name, source, entry_seeds, entry_overrides in entries:
+        effective = effective_overrides(entry_overrides)
+        variant = variant_slug(effective)
+        for seed in entry_seeds:
+            rid = run_id(name, seed, variant)
+            if rid in runs:
+                raise PlanError(f"two runs would share the id {rid!r} (same scenario, seed and overrides)")
+            runs[rid] = PlannedRun(rid, name, int(seed), variant, effective, source)
+    suite_name = suites[0] if len(suites) == 1 and len(targets) == 1 else None
+    return Plan(suite_name, tuple(runs[k] for k in sorted(runs)))

@@ -1,0 +1,73 @@
+"""What a worker does with one planned run: load it, run it, write its metrics.json. Also the error documents
+that the batch writes itself for runs that never reported (timeout, a worker that died).
+
+Worker side: this module imports neither mujoco nor the simulator at import time, so that a spawned or Ray
+worker sets MUJOCO_GL before anything imports mujoco.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+from scenarios import __version__
+from scenarios.atomic import write_json
+from scenarios.batch.plan import PlannedRun
+from scenarios.errors import ScenarioError
+
+METRICS_FILE = "metrics.json"
+
+
+def prepare_worker(render_threads: int | None = None) -> None:
+    """Called first in every worker process: headless GL unless the caller chose a backend, then the imports.
+
+    Args:
+      render_threads: rasteriser threads for Mesa's software GL (llvmpipe), unless LP_NUM_THREADS is set. llvmpipe
+        starts one thread per core in every process; with several workers on few cores they fight (smoke suite,
+        2 workers on 2 cores: 15.1 s with the default, 10.8 s with 1 thread each). Ignored by GPU drivers.
+    """
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    if render_threads is not None:
+        os.environ.setdefault("LP_NUM_THREADS", str(max(1, render_threads)))
+    import scenarios.loader  # noqa: F401  - paid once per worker, not once per run
+    import scenarios.runner  # noqa: F401
+
+
+def error_document(run: PlannedRun, error: str, tb: str | None, *, wall_s: float = 0.0) -> dict[str, Any]:
+    """A metrics.json for a run that failed before or outside scenarios.runner.run (same schema, status error)."""
+    return {"scenario": run.scenario, "seed": run.seed, "rigbench": __version__, "passed": False, "status": "error",
+            "metrics": {}, "criteria": [], "sim_s": 0.0, "wall_s": wall_s, "frames": {}, "frames_expected": {},
+            "parameters": run.parameters, "error": error, "traceback": tb}
+
+
+def execute_run(run: PlannedRun, run_dir: Path) -> dict[str, Any]:
+    """Load and run one planned run into run_dir; never raises. Returns the metrics.json document it wrote.
+
+    A scenario file that fails to load is an errored run (the ScenarioError text is its error), not a batch abort.
+    """
+    from scenarios.loader import load
+    from scenarios.runner import run as run_scenario
+
+    t0 = time.perf_counter()
+    try:
+        spec = load(run.source, run.overrides)
+    except Exception as exc:  # noqa: BLE001 - ScenarioError, or a loader bug: recorded either way
+        doc = error_document(run, str(exc) if isinstance(exc, ScenarioError) else f"{type(exc).__name__}: {exc}",
+                             traceback.format_exc(), wall_s=time.perf_counter() - t0)
+        write_json(Path(run_dir) / METRICS_FILE, doc)
+        return doc
+    result = run_scenario(spec, seed=run.seed, out_dir=Path(run_dir), parameters=run.parameters)
+    return result.to_json()
+
+
+def read_result(run_dir: Path) -> dict[str, Any] | None:
+    """The run's metrics.json, or None when there is none or it is unreadable (then the run is not done)."""
+    try:
+        doc = json.loads((Path(run_dir) / METRICS_FILE).read_text())
+    except (OSError, ValueError):
+        return None
+    return doc if isinstance(doc, dict) and "status" in doc else None

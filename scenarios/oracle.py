@@ -1,0 +1,379 @@
+"""Ground-truth oracles for camera selection: which camera a method *should* have chosen, from simulator truth.
+
+Scoring-side only (it reads truth: true depth, segmentation, noise-free images, true poses); the selection
+methods in `algorithms.camera_selection` never see any of it. Pure functions on arrays plus two small
+accumulators; the scorer and runner wire them to `sim.ground_truth.Truth`.
+
+Localisation oracle (paper 000: the best view keeps the most static features)
+-----------------------------------------------------------------------------
+For one camera and one frame interval (frame j at T_world_camera_now, frame j+1 at T_world_camera_next), a
+pixel of the grid (rows and columns stride_px // 2, stride_px // 2 + stride_px, ...; pixel centres at +0.5,
+sim.conventions) COUNTS when all of:
+
+  (a) static: it shows the static scene (static_mask, built by the caller from the segmentation: scene geoms,
+      not the robot, not people or other moving things, not the background beyond the far plane);
+  (b) textured: the Shi-Tomasi minimum eigenvalue of the noise-free grey image's structure tensor
+      (cv2.cornerMinEigenVal, 7 x 7 block, 3 x 3 Sobel) is at least (2 g_min / 255)^2 with g_min =
+      `min_gradient_grey_per_px` (default 3). With OpenCV's normalisation of uint8 input that eigenvalue is
+      exactly (2 g / 255)^2 for an intensity ramp of g grey levels per pixel (pinned by a test), so the
+      criterion reads: "over the 7 x 7 neighbourhood, the RMS intensity derivative along the WEAKEST direction
+      is at least g_min grey levels per pixel". Why this measure: it is the trackability criterion of the
+      Lucas-Kanade flow the method measures (Shi & Tomasi 1994), and, like the FAST corners inside ORB, it
+      rejects straight edges and smooth shading, where neither a keypoint nor a reliable flow exists. Why 7 x 7:
+      the diameter of FAST's Bresenham circle of radius 3. Why 3 grey levels per pixel: sensor read noise of
+      sigma = 2 grey levels alone gives about 0.7 (median, measured), Lambertian shading of flat walls well
+      under 1, while ORB's FAST threshold of 20 grey levels across the 3 px circle radius is about 7 at a
+      corner; 3 sits above what noise and shading produce and below real texture;
+  (c) finite true depth > 0 (z along the optical axis, metres);
+  (d) slow: its TRUE image motion over the frame interval is below v_min_px. The pixel is back-projected with
+      its depth and K, moved by the camera's true relative motion T_next_now = inv(T_world_camera_next) @
+      T_world_camera_now (the static world does not move, so this is the whole motion), and re-projected;
+      motion = |(u', v') - (u, v)| in pixels. A point that ends up behind the next camera (z' <= 0) is not slow.
+
+    fraction                 = counted pixels / grid pixels            (the oracle's per-frame score)
+    textured_static_fraction = pixels meeting (a)-(c) / grid pixels    (what a still camera would score)
+    mean_motion_px           = mean motion over the pixels meeting (a)-(c) that stay in front of the camera
+                               (NaN when there are none)
+
+It is the truth-side counterpart of card(F^j) (eq. 1): the method counts ORB keypoints with measured flow
+below V_min; the oracle counts textured static pixels with true motion below V_min, with no detector, no
+noise and no flow errors. A still camera scores its textured static fraction; the lateral views of a robot
+driving forward lose nearly everything; front and back views keep the pixels near the focus of expansion.
+
+The oracle's best camera at a frame is the camera with the highest mean `fraction` over the same window as the
+method (NF = round(rate_hz * window_s) frames, `WindowedOracle`); ties go to the earlier camera in rig order.
+
+Manufacturing-cell oracle (paper 001: segments of 2 s)
+------------------------------------------------------
+    tracking_score       = fraction of the image showing an object of interest whose true image speed exceeds
+                           min_speed_px (the paper's "speed > 2 px/frame"); speeds per geom id come from
+                           `object_image_speed_px` (true object and camera poses);
+    identification_score = fraction of the image showing the template object.
+`SegmentOracle` averages per-frame scores over segments of round(rate_hz * segment_s) ticks and ranks cameras
+per segment (the camera changes only at segment ends, as in the method).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Collection, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+# cornerMinEigenVal's block: the diameter of FAST's radius-3 circle (ORB's detector).
+TEXTURE_BLOCK_PX = 7
+SOBEL_APERTURE_PX = 3
+
+
+@dataclass(frozen=True, slots=True)
+class LocalisationParams:
+    stride_px: int = 4  # grid step in pixels, both axes
+    min_gradient_grey_per_px: float = 3.0  # g_min of criterion (b), see the module docstring
+
+    def __post_init__(self) -> None:
+        if self.stride_px < 1:
+            raise ValueError(f"stride_px must be >= 1, got {self.stride_px}")
+        if not self.min_gradient_grey_per_px > 0:
+            raise ValueError(f"min_gradient_grey_per_px must be positive, got {self.min_gradient_grey_per_px}")
+
+    @property
+    def min_eigenvalue(self) -> float:
+        """Threshold on cv2.cornerMinEigenVal of a uint8 image: a ramp of g grey/px has eigenvalue (2 g / 255)^2."""
+        return (2.0 * self.min_gradient_grey_per_px / 255.0) ** 2
+
+
+@dataclass(frozen=True, slots=True)
+class LocalisationScore:
+    fraction: float  # grid pixels that are static, textured, with depth, and slow / grid pixels
+    textured_static_fraction: float  # grid pixels that are static, textured and with depth / grid pixels
+    # mean true motion (px/frame) over the textured static pixels: NaN if there are none, inf if all of them
+    # end up behind the next camera
+    mean_motion_px: float
+
+
+def grid_pixels(height_px: int, width_px: int, stride_px: int) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Row and column indices of the sampling grid, (N,) each, row-major."""
+    rows = np.arange(stride_px // 2, height_px, stride_px)
+    cols = np.arange(stride_px // 2, width_px, stride_px)
+    rr, cc = np.meshgrid(rows, cols, indexing="ij")
+    return rr.ravel(), cc.ravel()
+
+
+def texture_mask(image_clean: npt.NDArray[np.uint8], params: LocalisationParams) -> npt.NDArray[np.bool_]:
+    """(H, W) bool criterion (b) on a noise-free (H, W) grey or (H, W, 3) RGB uint8 image."""
+    grey = image_clean if image_clean.ndim == 2 else cv2.cvtColor(image_clean, cv2.COLOR_RGB2GRAY)
+    min_eig = cv2.cornerMinEigenVal(np.ascontiguousarray(grey, np.uint8), TEXTURE_BLOCK_PX, ksize=SOBEL_APERTURE_PX)
+    return min_eig >= params.min_eigenvalue
+
+
+def relative_motion(T_world_camera_now: npt.NDArray[np.float64],
+                    T_world_camera_next: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """(4, 4) T_next_now: maps points in the camera frame at frame j to the camera frame at frame j+1."""
+    return np.linalg.inv(np.asarray(T_world_camera_next, np.float64)) @ np.asarray(T_world_camera_now, np.float64)
+
+
+def true_image_motion_px(
+    u_px: npt.ArrayLike,
+    v_px: npt.ArrayLike,
+    depth_m: npt.ArrayLike,
+    K: npt.NDArray[np.float64],
+    T_next_now: npt.NDArray[np.float64],
+) -> npt.NDArray[np.float64]:
+    """Image motion of static points seen at (u, v) with z-depth `depth_m`, for the camera motion T_next_now.
+
+    Args:
+      u_px, v_px: (N,) continuous pixel coordinates (pixel centres at +0.5), OpenCV camera frame.
+      depth_m: (N,) z-depth along the optical axis, metres, > 0.
+      K: (3, 3) intrinsics.
+      T_next_now: (4, 4) from `relative_motion`.
+    Returns:
+      (N,) float64 |(u', v') - (u, v)| in px; +inf where the point is behind the next camera.
+    """
+    u = np.asarray(u_px, np.float64)
+    v = np.asarray(v_px, np.float64)
+    z = np.asarray(depth_m, np.float64)
+    fx, fy, cx, cy = K[0, 0], K[1, 1], K[0, 2], K[1, 2]
+    p_now = np.stack([(u - cx) / fx * z, (v - cy) / fy * z, z])  # (3, N), camera frame at j
+    p_next = T_next_now[:3, :3] @ p_now + T_next_now[:3, 3:4]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u_next = fx * p_next[0] / p_next[2] + cx
+        v_next = fy * p_next[1] / p_next[2] + cy
+        motion = np.hypot(u_next - u, v_next - v)
+    return np.where(p_next[2] > 0, motion, np.inf)
+
+
+def localisation_score(
+    depth_m: npt.NDArray[np.floating],
+    static_mask: npt.NDArray[np.bool_],
+    image_clean: npt.NDArray[np.uint8],
+    K: npt.NDArray[np.float64],
+    T_world_camera_now: npt.NDArray[np.float64],
+    T_world_camera_next: npt.NDArray[np.float64],
+    v_min_px: float,
+    params: LocalisationParams = LocalisationParams(),
+) -> LocalisationScore:
+    """The oracle's per-frame localisation score of one camera (definition in the module docstring).
+
+    Args:
+      depth_m: (H, W) true z-depth, metres; 0, NaN or inf = no return.
+      static_mask: (H, W) bool, True where the segmentation shows a static scene geom.
+      image_clean: (H, W) or (H, W, 3) uint8 noise-free image of frame j.
+      K: (3, 3) intrinsics, OpenCV convention.
+      T_world_camera_now, T_world_camera_next: (4, 4) true camera poses at frames j and j+1 (OpenCV frame).
+      v_min_px: px/frame, the method's V_min.
+    """
+    h, w = depth_m.shape
+    if static_mask.shape != (h, w) or image_clean.shape[:2] != (h, w):
+        raise ValueError(f"depth {depth_m.shape}, static_mask {static_mask.shape} and image {image_clean.shape} "
+                         "must share (H, W)")
+    rows, cols = grid_pixels(h, w, params.stride_px)
+    z = np.asarray(depth_m, np.float64)[rows, cols]
+    candidate = static_mask[rows, cols] & texture_mask(image_clean, params)[rows, cols] & np.isfinite(z) & (z > 0)
+    n_grid = rows.size
+    n_candidate = int(np.count_nonzero(candidate))
+    if n_candidate == 0:
+        return LocalisationScore(0.0, 0.0, float("nan"))
+    motion = true_image_motion_px(cols[candidate] + 0.5, rows[candidate] + 0.5, z[candidate], K,
+                                  relative_motion(T_world_camera_now, T_world_camera_next))
+    slow = int(np.count_nonzero(motion < v_min_px))
+    finite = motion[np.isfinite(motion)]
+    return LocalisationScore(
+        fraction=slow / n_grid,
+        textured_static_fraction=n_candidate / n_grid,
+        mean_motion_px=float(finite.mean()) if finite.size else float("inf"),
+    )
+
+
+def window_frames(rate_hz: float, window_s: float) -> int:
+    """NF = round(rate_hz * window_s), at least 1: the same window as the velocity-map method."""
+    return max(1, round(rate_hz * window_s))
+
+
+def rank_cameras(scores: Mapping[str, float], cameras: Sequence[str],
+                 exclude: Collection[str] = ()) -> tuple[str, ...]:
+    """Cameras by score, best first; equal scores keep rig order (sorted() is stable)."""
+    return tuple(sorted((name for name in cameras if name not in exclude), key=lambda name: -scores[name]))
+
+
+def _check_names(cameras: Sequence[str]) -> tuple[str, ...]:
+    names = tuple(cameras)
+    if not names or len(set(names)) != len(names):
+        raise ValueError(f"cameras must be unique and non-empty, got {list(names)}")
+    return names
+
+
+def _check_scores(scores: Mapping[str, float], cameras: tuple[str, ...]) -> None:
+    unknown = sorted(set(scores) - set(cameras))
+    if unknown:
+        raise ValueError(f"scores for unknown cameras {unknown}; the oracle knows {list(cameras)}")
+
+
+class WindowedOracle:
+    """Per-camera mean score over the last `window_frames` pushes, and the ranking it implies.
+
+    Push the localisation score of the interval (j, j+1) when frame j+1 arrives (it needs the pose at j+1):
+    that is when the method queues its own count for frame j, so both windows cover the same frame pairs.
+    """
+
+    def __init__(self, cameras: Sequence[str], window_frames: int) -> None:
+        if window_frames < 1:
+            raise ValueError(f"window_frames must be >= 1, got {window_frames}")
+        self.cameras = _check_names(cameras)
+        self.window_frames = window_frames
+        self._pushes: deque[tuple[float, dict[str, float]]] = deque(maxlen=window_frames)
+
+    def push(self, stamp_s: float, scores: Mapping[str, float]) -> None:
+        """One frame's scores; a camera absent from `scores` scores 0 at this frame."""
+        _check_scores(scores, self.cameras)
+        self._pushes.append((float(stamp_s), {name: float(scores.get(name, 0.0)) for name in self.cameras}))
+
+    def __len__(self) -> int:
+        return len(self._pushes)
+
+    def mean(self) -> dict[str, float]:
+        """Per camera mean over the pushes in the window (0 for every camera before the first push)."""
+        n = len(self._pushes)
+        if n == 0:
+            return {name: 0.0 for name in self.cameras}
+        return {name: sum(scores[name] for _, scores in self._pushes) / n for name in self.cameras}
+
+    def ranking(self, exclude: Collection[str] = ()) -> tuple[str, ...]:
+        return rank_cameras(self.mean(), self.cameras, exclude)
+
+    def best(self, exclude: Collection[str] = ()) -> str | None:
+        """The best camera not in `exclude`; None when every camera is excluded."""
+        ranked = self.ranking(exclude)
+        return ranked[0] if ranked else None
+
+
+# --- manufacturing cell (paper 001) --------------------------------------------------------------------------
+
+
+def _project(K: npt.NDArray[np.float64], T_camera_world: npt.NDArray[np.float64],
+             p_world: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], float]:
+    p_c = T_camera_world[:3, :3] @ p_world + T_camera_world[:3, 3]
+    return K[:2, :2] @ (p_c[:2] / p_c[2]) + K[:2, 2], float(p_c[2])
+
+
+def object_image_speed_px(
+    T_world_object_now: npt.NDArray[np.float64],
+    T_world_object_next: npt.NDArray[np.float64],
+    point_object: npt.ArrayLike,
+    T_world_camera_now: npt.NDArray[np.float64],
+    T_world_camera_next: npt.NDArray[np.float64],
+    K: npt.NDArray[np.float64],
+) -> float:
+    """Image speed (px/frame) of a point fixed on an object, from true object and camera poses at frames j, j+1.
+
+    Args:
+      T_world_object_now, T_world_object_next: (4, 4) object (body) poses.
+      point_object: (3,) the point in the object frame, metres (e.g. the geom's centre).
+      T_world_camera_now, T_world_camera_next: (4, 4) camera poses, OpenCV camera frame.
+      K: (3, 3) intrinsics.
+    Returns:
+      |uv_next - uv_now| in px; NaN when the point is behind the camera at either frame (NaN > x is False, so
+      such an object never counts as moving).
+    """
+    p_obj = np.append(np.asarray(point_object, np.float64), 1.0)
+    p_now = (np.asarray(T_world_object_now, np.float64) @ p_obj)[:3]
+    p_next = (np.asarray(T_world_object_next, np.float64) @ p_obj)[:3]
+    uv_now, z_now = _project(K, np.linalg.inv(T_world_camera_now), p_now)
+    uv_next, z_next = _project(K, np.linalg.inv(T_world_camera_next), p_next)
+    if z_now <= 0 or z_next <= 0:
+        return float("nan")
+    return float(np.linalg.norm(uv_next - uv_now))
+
+
+def tracking_score(
+    segmentation: npt.NDArray[np.integer],
+    object_ids: Collection[int],
+    motion_px_per_frame_of_ids: Mapping[int, float],
+    min_speed_px: float,
+) -> float:
+    """Fraction of the image showing objects of interest that move faster than `min_speed_px` px/frame.
+
+    Args:
+      segmentation: (H, W) geom id per pixel, -1 = background.
+      object_ids: geom ids of the objects of interest.
+      motion_px_per_frame_of_ids: geom id -> true image speed, px/frame; an id without an entry is not moving.
+      min_speed_px: the method's speed threshold (paper 001: 2 px/frame).
+    """
+    moving = [int(g) for g in object_ids if motion_px_per_frame_of_ids.get(int(g), float("nan")) > min_speed_px]
+    if not moving or segmentation.size == 0:
+        return 0.0
+    return float(np.count_nonzero(np.isin(segmentation, moving))) / segmentation.size
+
+
+def identification_score(segmentation: npt.NDArray[np.integer], template_geom_ids: Collection[int]) -> float:
+    """Fraction of the image showing the template object (its geom ids), whatever it does."""
+    ids = [int(g) for g in template_geom_ids]
+    if not ids or segmentation.size == 0:
+        return 0.0
+    return float(np.count_nonzero(np.isin(segmentation, ids))) / segmentation.size
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class OracleSegment:
+    """The oracle's verdict on one finished segment."""
+
+    index: int  # 0-based segment number
+    start_stamp_s: float  # stamp of its first frame
+    end_stamp_s: float  # stamp of its last frame
+    scores: Mapping[str, float]  # per camera, mean per-frame score over the frames it delivered
+    ranking: tuple[str, ...]  # best first, ties by rig order
+
+
+class SegmentOracle:
+    """Per-segment mean scores and rankings over fixed blocks of `frames_per_segment` ticks (paper 001).
+
+    Segments are cut like the method's (feature_lifetime): one push per tick, a segment closes at its
+    `frames_per_segment`-th push, and an incomplete last segment is never reported. A camera absent from a push
+    did not deliver that frame: its segment mean is over the frames it did deliver (0 if none), as the method's.
+    """
+
+    def __init__(self, cameras: Sequence[str], frames_per_segment: int) -> None:
+        if frames_per_segment < 1:
+            raise ValueError(f"frames_per_segment must be >= 1, got {frames_per_segment}")
+        self.cameras = _check_names(cameras)
+        self.frames_per_segment = frames_per_segment
+        self._segments: list[OracleSegment] = []
+        self._reset_sums()
+
+    def _reset_sums(self) -> None:
+        self._ticks = 0
+        self._start_s: float | None = None
+        self._sums = {name: 0.0 for name in self.cameras}
+        self._frames = {name: 0 for name in self.cameras}
+
+    def push(self, stamp_s: float, scores: Mapping[str, float]) -> OracleSegment | None:
+        """One tick's scores; returns the segment this tick closed, if any."""
+        _check_scores(scores, self.cameras)
+        if self._start_s is None:
+            self._start_s = float(stamp_s)
+        for name, value in scores.items():
+            self._sums[name] += float(value)
+            self._frames[name] += 1
+        self._ticks += 1
+        if self._ticks < self.frames_per_segment:
+            return None
+        means = {name: self._sums[name] / self._frames[name] if self._frames[name] else 0.0 for name in self.cameras}
+        segment = OracleSegment(len(self._segments), self._start_s, float(stamp_s), MappingProxyType(means),
+                                rank_cameras(means, self.cameras))
+        self._segments.append(segment)
+        self._reset_sums()
+        return segment
+
+    def extend(self, ticks: Iterable[tuple[float, Mapping[str, float]]]) -> None:
+        for stamp_s, scores in ticks:
+            self.push(stamp_s, scores)
+
+    @property
+    def segments(self) -> tuple[OracleSegment, ...]:
+        return tuple(self._segments)
+
+    def rankings(self) -> list[tuple[str, ...]]:
+        return [segment.ranking for segment in self._segments]

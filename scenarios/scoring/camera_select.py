@@ -1,0 +1,137 @@
+"""Scoring of camera selection in a manufacturing cell (paper 001): per 2 s segment, the method's ranking of the
+fixed cameras against the oracle's, for tracking and for identification.
+
+Tracking oracle: the camera that sees most of the objects of interest (spec.oracle.objects: free bodies such as the
+ball and the green box, or a person such as person.operator) while they move faster than min_speed_px in its image.
+Identification oracle: the camera that sees most of the template object (spec.oracle.template_object). Both are
+averaged per segment by a SegmentOracle with the method's own segment length (scenarios/oracle.py).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from algorithms.camera_selection import SegmentSelection, Selection
+from algorithms.types import Observation
+from scenarios.atomic import write_bytes
+from scenarios.oracle import SegmentOracle, identification_score, object_image_speed_px, tracking_score
+from scenarios.scoring.switching import segment_agreement
+from scenarios.selection import segment_s, selection_cameras, selection_rate_hz
+from scenarios.spec import ScenarioSpec
+from sim.ground_truth import Truth
+from sim.sensors import SensorSuite
+from sim.world import World
+
+
+def _geoms_of(world: World, name: str) -> np.ndarray:
+    """Geom ids of a body (and everything welded below it) or of a person (`person.<name>`: its mocap parts)."""
+    model = world.model
+    ids = []
+    for g in range(model.ngeom):
+        root = model.body(int(model.body_rootid[model.geom_bodyid[g]])).name
+        if root == name or root.startswith(f"{name}."):
+            ids.append(g)
+    if not ids:
+        raise ValueError(f"the world has no body or actor {name!r} for the oracle")
+    return np.asarray(ids)
+
+
+class CameraSelectScorer:
+    def __init__(self, spec: ScenarioSpec, world: World, suite: SensorSuite, out_dir: Path | None) -> None:
+        self.spec = spec
+        self.out_dir = Path(out_dir) if out_dir is not None else None
+        self.cameras = selection_cameras(spec)
+        rate_hz = selection_rate_hz(spec)
+        self.frames_per_segment = max(1, int(round(rate_hz * segment_s(spec))))
+        self.tracking = SegmentOracle(self.cameras, self.frames_per_segment)
+        self.identification = SegmentOracle(self.cameras, self.frames_per_segment)
+        calibration = suite.calibration()
+        self.K = {c: calibration[c].intrinsics.K for c in self.cameras}
+        self.objects = {name: _geoms_of(world, name) for name in spec.oracle.objects}
+        self.template_geoms = (_geoms_of(world, spec.oracle.template_object)
+                               if spec.oracle.template_object else np.zeros(0, int))
+        self._world = world
+        self._prev: dict[str, tuple[np.ndarray, dict[str, np.ndarray]]] = {}
+        self.method_segments: list[SegmentSelection] = []
+
+    def _object_poses(self, truth: Truth) -> dict[str, np.ndarray]:
+        """Pose of each object of interest: a free body's own, an actor's from its first part."""
+        out = {}
+        for name in self.objects:
+            if name in truth.T_world_object:
+                out[name] = truth.T_world_object[name]
+            else:
+                part = next(k for k in sorted(truth.T_world_object) if k.startswith(f"{name}."))
+                out[name] = truth.T_world_object[part]
+        return out
+
+    def observe(self, obs: Observation, truth: Truth, selection: Selection | None = None) -> dict[str, float]:
+        if selection is None:
+            return {}
+        poses = self._object_poses(truth)
+        tracking, identification = {}, {}
+        for c in self.cameras:
+            T_cam = truth.T_world_camera[c]
+            T_cam_prev, poses_prev = self._prev.get(c, (T_cam, poses))
+            speeds = {}
+            for name, geoms in self.objects.items():
+                speed = object_image_speed_px(poses[name], poses_prev[name], np.zeros(3), T_cam, T_cam_prev,
+                                              self.K[c])
+                speeds.update({int(g): speed for g in geoms})
+            seg = truth.segmentation[c]
+            tracking[c] = tracking_score(seg, set(speeds), speeds, self.spec.oracle.min_speed_px)
+            identification[c] = identification_score(seg, set(int(g) for g in self.template_geoms))
+            self._prev[c] = (T_cam, poses)
+        self.tracking.push(selection.stamp_s, tracking)
+        self.identification.push(selection.stamp_s, identification)
+        segment = selection.debug.get("segment") if selection.debug else None
+        if isinstance(segment, SegmentSelection):
+            self.method_segments.append(segment)
+        series = {f"oracle/tracking/{c}": v for c, v in tracking.items()}
+        series.update({f"oracle/identification/{c}": v for c, v in identification.items()})
+        return series
+
+    def finish(self) -> dict[str, float]:
+        oracle_tracking = self.tracking.rankings()
+        oracle_ident = self.identification.rankings()
+        n = min(len(self.method_segments), len(oracle_tracking))
+        if n == 0:
+            raise RuntimeError("no complete segment: the run is shorter than one segment, or the method reports none")
+        method = self.method_segments[:n]
+        metrics = {"segments": float(n)}
+        metrics.update(segment_agreement([s.tracking_ranking for s in method], oracle_tracking[:n]))
+        if all(s.identification_ranking for s in method) and self.template_geoms.size:
+            ident = segment_agreement([s.identification_ranking for s in method], oracle_ident[:n])
+            metrics.update({f"identification_{k}": v for k, v in ident.items() if k != "segments"})
+        if self.out_dir is not None:
+            self._write_outputs(method, oracle_tracking[:n], oracle_ident[:n])
+        return {k: float(v) for k, v in metrics.items()}
+
+    def _write_outputs(self, method: list[SegmentSelection], oracle_tracking, oracle_ident) -> None:
+        from scenarios import plots
+
+        buf = io.StringIO()
+        writer = csv.writer(buf)
+        writer.writerow(["segment", "start_s", "end_s", "method_tracking", "oracle_tracking", "method_identification",
+                         "oracle_identification"] + [f"tracking_score/{c}" for c in self.cameras]
+                        + [f"identification_score/{c}" for c in self.cameras])
+        for s, ot, oi in zip(method, oracle_tracking, oracle_ident):
+            writer.writerow([s.index, f"{s.start_stamp_s:.3f}", f"{s.end_stamp_s:.3f}", " ".join(s.tracking_ranking),
+                             " ".join(ot), " ".join(s.identification_ranking), " ".join(oi)]
+                            + [f"{s.tracking_scores.get(c, 0.0):.3f}" for c in self.cameras]
+                            + [f"{s.identification_scores.get(c, 0.0):.3f}" for c in self.cameras])
+        write_bytes(self.out_dir / "segments.csv", buf.getvalue().encode())
+        index = np.array([s.index for s in method])
+        plots.plot_segment_scores(index, {c: np.array([s.tracking_scores.get(c, 0.0) for s in method])
+                                          for c in self.cameras},
+                                  [s.tracking_ranking[0] for s in method], [r[0] for r in oracle_tracking],
+                                  self.out_dir / "tracking_scores.png", "tracking score per segment (paper 001 Fig. 4)")
+        if method and method[0].identification_ranking:
+            plots.plot_segment_scores(index, {c: np.array([s.identification_scores.get(c, 0.0) for s in method])
+                                              for c in self.cameras},
+                                      [s.identification_ranking[0] for s in method], [r[0] for r in oracle_ident],
+                                      self.out_dir / "identification_scores.png", "identification score per segment")

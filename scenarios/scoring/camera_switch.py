@@ -1,0 +1,134 @@
+"""Scoring of camera switching under occlusion (paper 000): the method's main camera against the oracle's.
+
+At every tick where the selection cameras were captured, the scorer records what the method decided and what ground
+truth says: each camera's localisation score (scenarios/oracle.py: visible, textured, static world whose true image
+motion stays below V_min), averaged by a WindowedOracle over the method's own time window, and each camera's
+visibility. `finish` turns the series into the metrics of scenarios/scoring/switching.py and writes the timeline
+(CSV) and the paper's plots next to metrics.json.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+import numpy as np
+
+from algorithms.camera_selection import Selection
+from algorithms.types import Observation
+from scenarios.atomic import write_bytes
+from scenarios.oracle import LocalisationParams, WindowedOracle, localisation_score
+from scenarios.scoring.switching import SwitchTimeline, switch_metrics
+from scenarios.selection import resolve_camera, selection_cameras, selection_rate_hz, window_s
+from scenarios.spec import ScenarioSpec
+from sim.ground_truth import Truth
+from sim.sensors import SensorSuite
+from sim.world import World
+
+class CameraSwitchScorer:
+    def __init__(self, spec: ScenarioSpec, world: World, suite: SensorSuite, out_dir: Path | None) -> None:
+        self.spec = spec
+        self.out_dir = Path(out_dir) if out_dir is not None else None
+        self.cameras = selection_cameras(spec)
+        self.initial_main = resolve_camera(spec, spec.selection.main_camera)
+        rate_hz = selection_rate_hz(spec)
+        self.window_frames = max(1, int(round(rate_hz * window_s(spec))))
+        self.oracle = WindowedOracle(self.cameras, self.window_frames)
+        calibration = suite.calibration()
+        self.K = {c: calibration[c].intrinsics.K for c in self.cameras}
+        self._params = LocalisationParams(stride_px=spec.oracle.stride_px)
+        self._T_prev: dict[str, np.ndarray] = {}
+        self._main = self.initial_main
+        self.stamps_s: list[float] = []
+        self.main_after: list[str] = []
+        self.blocked: list[bool] = []
+        self.ranking: list[tuple[str, ...]] = []
+        self.ranking_excl_main: list[tuple[str, ...]] = []
+        self.static_fraction: dict[str, list[float]] = {c: [] for c in self.cameras}
+        self.dynamic_fraction: dict[str, list[float]] = {c: [] for c in self.cameras}
+        self.oracle_score: dict[str, list[float]] = {c: [] for c in self.cameras}
+        self.histograms: dict[str, list[np.ndarray]] = {c: [] for c in self.cameras}
+        self.hist_stamps_s: list[float] = []
+
+    def observe(self, obs: Observation, truth: Truth, selection: Selection | None = None) -> dict[str, float]:
+        if selection is None:
+            return {}
+        scores = {}
+        for c in self.cameras:
+            T_now = truth.T_world_camera[c]
+            # The true motion between the previous frame and this one (none at the first frame).
+            T_prev = self._T_prev.get(c, T_now)
+            scores[c] = localisation_score(truth.depth_m[c], truth.static_mask[c], truth.image_clean[c], self.K[c],
+                                           T_now, T_prev, self.spec.oracle.v_min_px, self._params).fraction
+            self._T_prev[c] = T_now
+        self.oracle.push(selection.stamp_s, scores)
+        self.stamps_s.append(selection.stamp_s)
+        self.ranking.append(self.oracle.ranking())
+        self.ranking_excl_main.append(self.oracle.ranking(exclude=(self._main,)))
+        self.main_after.append(selection.main_camera)
+        self.blocked.append(bool(selection.blocked))
+        for c in self.cameras:
+            vis = truth.visibility[c]
+            self.static_fraction[c].append(vis.static_fraction)
+            self.dynamic_fraction[c].append(vis.dynamic_fraction)
+            self.oracle_score[c].append(scores[c])
+        hists = selection.debug.get("histograms") if selection.debug else None
+        if hists and all(c in hists for c in self.cameras):
+            self.hist_stamps_s.append(selection.stamp_s)
+            for c in self.cameras:
+                self.histograms[c].append(np.asarray(hists[c], dtype=np.float64))
+        self._main = selection.main_camera
+        series = {"selection/main_index": float(self.cameras.index(selection.main_camera)),
+                  "selection/oracle_best_index": float(self.cameras.index(self.ranking[-1][0])),
+                  "selection/blocked": float(selection.blocked)}
+        series.update({f"oracle/score/{c}": scores[c] for c in self.cameras})
+        series.update({f"selection/score/{c}": float(v) for c, v in selection.scores.items()})
+        return series
+
+    def timeline(self) -> SwitchTimeline:
+        return SwitchTimeline(
+            stamps_s=np.asarray(self.stamps_s), main_camera=tuple(self.main_after), blocked=np.asarray(self.blocked),
+            oracle_ranking=tuple(self.ranking), oracle_ranking_excl_main=tuple(self.ranking_excl_main),
+            static_fraction={c: np.asarray(v) for c, v in self.static_fraction.items()},
+            dynamic_fraction={c: np.asarray(v) for c, v in self.dynamic_fraction.items()},
+            initial_main=self.initial_main, cameras=self.cameras)
+
+    def finish(self) -> dict[str, float]:
+        if len(self.stamps_s) < 2:
+            raise RuntimeError("the camera-switch scorer saw fewer than two selection ticks")
+        o = self.spec.oracle
+        timeline = self.timeline()
+        metrics = switch_metrics(timeline, onset_dynamic_fraction=o.onset_dynamic_fraction,
+                                 lost_static_fraction=o.lost_static_fraction, false_window_s=o.false_window_s)
+        metrics["switches"] = float(sum(a != b for a, b in zip(self.main_after[:-1], self.main_after[1:]))
+                                    + (self.main_after[0] != self.initial_main))
+        # Which camera the oracle would take at the end of the run (the stop variant reports it beside the method's).
+        metrics["oracle_best_index"] = float(self.cameras.index(self.ranking_excl_main[-1][0]))
+        if self.out_dir is not None:
+            self._write_outputs(timeline)
+        return metrics
+
+    def _write_outputs(self, timeline: SwitchTimeline) -> None:
+        from scenarios import plots
+
+        buf = io.StringIO()
+        writer = csv.writer(buf)
+        writer.writerow(["stamp_s", "main_camera", "oracle_best", "oracle_best_excl_main", "blocked"]
+                        + [f"static_fraction/{c}" for c in self.cameras]
+                        + [f"dynamic_fraction/{c}" for c in self.cameras]
+                        + [f"oracle_score/{c}" for c in self.cameras])
+        for i, t in enumerate(self.stamps_s):
+            writer.writerow([f"{t:.4f}", self.main_after[i], self.ranking[i][0], self.ranking_excl_main[i][0],
+                             int(self.blocked[i])]
+                            + [f"{self.static_fraction[c][i]:.4f}" for c in self.cameras]
+                            + [f"{self.dynamic_fraction[c][i]:.4f}" for c in self.cameras]
+                            + [f"{self.oracle_score[c][i]:.5f}" for c in self.cameras])
+        write_bytes(self.out_dir / "timeline.csv", buf.getvalue().encode())
+        plots.plot_selection_timeline(timeline, self.out_dir / "selection_timeline.png")
+        if self.hist_stamps_s:
+            switch_stamps = [t for t, a, b in zip(self.stamps_s[1:], self.main_after[:-1], self.main_after[1:])
+                             if a != b]
+            plots.plot_histograms_over_time(np.asarray(self.hist_stamps_s),
+                                            {c: np.stack(v) for c, v in self.histograms.items()},
+                                            switch_stamps, self.out_dir / "histograms.png")

@@ -1,0 +1,47 @@
+name: camera_switch/dynamic_forward_stop
+description: |
+  Paper 000, section 5.2 as the paper ran it: the robot drives forward at 0.3 m/s with the front camera as its main
+  view, a person steps in ahead and blocks it, and the robot stops for 2 s at the obstruction (36 frames at 18 fps)
+  so that the optical flow settles before the camera change. While it stands, every view is static, so the lateral
+  views count as good again: the metrics report which camera the method switched to (switched_to_index, rig order
+  front, back, left, right) and which the oracle ranks best (oracle_best_index).
+tags: [camera_switch, paper000]
+duration_s: 16
+seed: 0
+world:
+  scene: corridor
+  robot: patrolbot
+rig:
+  units: [front, back, left, right]
+  rate_hz: 18
+  depth_model: ideal
+  depth_units: []
+  ultrasonic: false
+motion:
+  kind: velocity
+  v_m_s: 0.3
+  pauses: [[6.5, 2.0]]
+people:
+  timing_jitter_s: 0.25
+  persons:
+    - name: walker
+      start: [3.0, 0.95]
+      start_yaw_deg: -90
+      start_s: 5.6
+      actions:
+        # 0.45 m ahead of the front camera when it gets there (the camera is at x = 0.96 + 0.3 t m)
+        - {do: walk, to: [3.36, 0.075], speed_m_s: 1.0}
+        - {do: turn, yaw_deg: 0}
+        - {do: wait_until, t_s: 8.6}
+        - {do: walk, to: [6.7, 0.075], speed_m_s: 0.3}
+selection:
+  method: velocity_map
+  main_camera: front
+oracle:
+  onset_dynamic_fraction: 0.4
+scorer: camera_switch
+criteria:
+  - {metric: switched, success: ">= 1"}
+  - {metric: switch_latency_s, success: "<= 3.0", acceptable: "<= 4.0"}
+  - {metric: false_switches, success: "<= 0", acceptable: "<= 1"}
+  - {metric: frames_ratio_min, success: ">= 1.0"}

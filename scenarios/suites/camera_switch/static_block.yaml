@@ -1,0 +1,47 @@
+name: camera_switch/static_block
+description: |
+  Paper 000, section 5.1 (static test). The PatrolBot stands in the textured lab with its four-unit Guidance rig at
+  18 fps; the front camera is the main (localisation) view. After the queues have filled, a person walks up from the
+  front-left, stands 0.25 m in front of the front camera (its legs fill the view) for several seconds, and walks away. The method must notice
+  the blocked main view and switch to the camera the oracle ranks best among the others (the lab's back wall is the
+  richest remaining view), once, and soon.
+tags: [camera_switch, paper000]
+duration_s: 16
+seed: 0
+world:
+  scene: lab
+  robot: patrolbot
+rig:
+  units: [front, back, left, right]
+  rate_hz: 18
+  depth_model: ideal
+  depth_units: []
+  ultrasonic: false
+motion: {kind: stand}
+people:
+  # The seed moves the person's start by up to 0.5 s and their walking speed by up to 5 %.
+  timing_jitter_s: 0.5
+  speed_jitter: 0.05
+  persons:
+    - name: visitor
+      start: person_start
+      start_yaw_deg: -135
+      start_s: 3.0
+      actions:
+        - {do: walk, to_camera: front, distance_m: 0.25, speed_m_s: 1.0}
+        - {do: turn, face_camera: front}
+        - {do: stand, duration_s: 7.0}
+        - {do: walk, to: person_start, speed_m_s: 1.0}
+selection:
+  method: velocity_map   # paper 000: NF = 36 at 18 fps (window_s 2), 5 bins, V_min 1 px/frame
+  main_camera: front
+scorer: camera_switch
+criteria:
+  - {metric: switched, success: ">= 1"}
+  - {metric: chose_oracle_best, success: ">= 1"}
+  - {metric: chose_oracle_top2, success: ">= 1"}
+  # The queue must drain into the first bin (NF = 36 frames = 2 s) after the view is blocked.
+  - {metric: switch_latency_s, success: "<= 3.0", acceptable: "<= 4.0"}
+  - {metric: false_switches, success: "<= 0"}
+  - {metric: lost_fraction, success: "<= 0.2", acceptable: "<= 0.3"}
+  - {metric: frames_ratio_min, success: ">= 1.0"}

@@ -1,0 +1,9 @@
+name: full
+description: Every scenario at its own settings (full length and resolution), seeds 0-4.
+seeds: [0, 1, 2, 3, 4]
+runs:
+  - scenario: drive/office_loop
+  # Camera-switch scenarios: enabled when they land.
+  # - scenario: camera_switch/static_block
+  # - scenario: camera_switch/dynamic_forward
+  # - scenario: camera_select/hrc_testbed

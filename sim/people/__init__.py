@@ -1,0 +1,27 @@
+"""People actors: persons built from primitives, animated kinematically from a script.
+
+    configs = (PersonConfig("alice", start_xy_m=(1.8, 1.8), actions=(
+                   Walk(to_camera="patrolbot/rig/front/left", distance_m=0.4),
+                   Turn(face_camera="patrolbot/rig/front/left"),
+                   CoverLens("patrolbot/rig/front/left", duration_s=3.0),
+                   Walk(to_xy_m=(1.8, 1.8)))),)
+    world = World.build(config, edit=[attach_people(configs)])
+    people = People(world.model, world.data, configs, rng)
+    for _ in range(steps):
+        people.update(world.time_s)      # before each physics step
+        world.step()
+
+Parts are mocap bodies named `person.<name>.<part>` (see figure.py for why not '/'); `People.person_ids` maps
+geoms to people for segmentation ground truth, `People.state` gives position, heading and activity.
+"""
+
+from sim.people.figure import COVER_ZNEAR, PARTS, Figure, attach_people, body_name, person_of_body
+from sim.people.runtime import RUN_SPEED_M_S, People, PersonState
+from sim.people.script import (Action, CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick, Place, RaiseHand,
+                               Stand, Turn, WaitUntil, Walk)
+
+__all__ = [
+    "Action", "COVER_ZNEAR", "CoverLens", "Fall", "Figure", "Loiter", "PARTS", "People", "PeopleError", "PersonConfig",
+    "PersonState", "Pick", "Place", "RUN_SPEED_M_S", "RaiseHand", "Stand", "Turn", "WaitUntil", "Walk",
+    "attach_people", "body_name", "person_of_body",
+]

@@ -1,0 +1,247 @@
+"""What a person does: the script (a start pose and a sequence of actions), as frozen data.
+
+Values are checked when an action is made (negative durations, zero speeds, a Walk with no target); names that
+only the compiled model knows (cameras, free bodies) are checked when `People` is built on that model.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from typing import Literal, Union
+
+Side = Literal["left", "right"]
+RGBA = tuple[float, float, float, float]
+
+NAME_PATTERN = re.compile(r"^[A-Za-z0-9_]+$")
+
+
+class PeopleError(ValueError):
+    """A person script that cannot be played: a bad value, an unknown camera or body, an impossible sequence."""
+
+
+def _nonnegative(value: float, what: str) -> None:
+    if not math.isfinite(value) or value < 0:
+        raise PeopleError(f"{what} must be a finite number >= 0, got {value!r}")
+
+
+def _positive(value: float, what: str) -> None:
+    if not math.isfinite(value) or value <= 0:
+        raise PeopleError(f"{what} must be a finite number > 0, got {value!r}")
+
+
+def _xy(value: object, what: str) -> None:
+    if not (isinstance(value, (tuple, list)) and len(value) == 2 and all(math.isfinite(float(v)) for v in value)):
+        raise PeopleError(f"{what} must be (x_m, y_m), got {value!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class Walk:
+    """Walk in a straight line to `to_xy_m`, or up to a camera: to the floor point `distance_m` in front of the lens
+    along its optical axis projected on the floor (evaluated when the action starts). From RUN_SPEED_M_S it is a run.
+    Arriving ends the action; the person keeps the heading they walked with."""
+
+    to_xy_m: tuple[float, float] | None = None
+    speed_m_s: float = 1.2
+    to_camera: str | None = None  # a MuJoCo camera name, e.g. "patrolbot/rig/front/left"
+    distance_m: float = 0.6  # with to_camera: from the lens to the person's vertical axis
+
+    def __post_init__(self) -> None:
+        if (self.to_xy_m is None) == (self.to_camera is None):
+            raise PeopleError(f"Walk needs exactly one of to_xy_m and to_camera, got {self.to_xy_m!r} and "
+                              f"{self.to_camera!r}")
+        if self.to_xy_m is not None:
+            _xy(self.to_xy_m, "Walk.to_xy_m")
+        _positive(self.speed_m_s, "Walk.speed_m_s")
+        _positive(self.distance_m, "Walk.distance_m")
+
+
+@dataclass(frozen=True, slots=True)
+class Stand:
+    duration_s: float
+
+    def __post_init__(self) -> None:
+        _nonnegative(self.duration_s, "Stand.duration_s")
+
+
+@dataclass(frozen=True, slots=True)
+class Turn:
+    """Turn on the spot to a world heading (degrees, 0 = +x) or to face a camera (evaluated when the action starts)."""
+
+    yaw_deg: float | None = None
+    face_camera: str | None = None
+    rate_deg_s: float = 90.0
+
+    def __post_init__(self) -> None:
+        if (self.yaw_deg is None) == (self.face_camera is None):
+            raise PeopleError(f"Turn needs exactly one of yaw_deg and face_camera, got {self.yaw_deg!r} and "
+                              f"{self.face_camera!r}")
+        if self.yaw_deg is not None and not math.isfinite(self.yaw_deg):
+            raise PeopleError(f"Turn.yaw_deg must be finite, got {self.yaw_deg!r}")
+        _positive(self.rate_deg_s, "Turn.rate_deg_s")
+
+
+@dataclass(frozen=True, slots=True)
+class RaiseHand:
+    """Raise one arm straight up (out to the side) for `duration_s`; it comes down during what follows."""
+
+    duration_s: float
+    side: Side = "right"
+
+    def __post_init__(self) -> None:
+        _nonnegative(self.duration_s, "RaiseHand.duration_s")
+        if self.side not in ("left", "right"):
+            raise PeopleError(f"RaiseHand.side must be 'left' or 'right', got {self.side!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class CoverLens:
+    """Hold the right hand's palm (about 0.10 x 0.08 m) `distance_m` in front of a camera's lens, centred on and facing
+    its optical axis, following the camera while it moves. The person stays where they are (walk up first).
+
+    The palm moves in over `reach_s`, covers the lens for `duration_s`, and moves back over `reach_s`."""
+
+    camera: str
+    duration_s: float
+    distance_m: float = 0.03  # lens to the palm's near face
+    reach_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        _nonnegative(self.duration_s, "CoverLens.duration_s")
+        _positive(self.distance_m, "CoverLens.distance_m")
+        _nonnegative(self.reach_s, "CoverLens.reach_s")
+
+
+@dataclass(frozen=True, slots=True)
+class WaitUntil:
+    """Stand until the simulation clock reaches `t_s` (done at once if it already has)."""
+
+    t_s: float
+
+    def __post_init__(self) -> None:
+        _nonnegative(self.t_s, "WaitUntil.t_s")
+
+
+@dataclass(frozen=True, slots=True)
+class Loiter:
+    """Random walk around the point where the action starts: walk to a uniform random point of the disc of
+    `radius_m`, pause, repeat, for `duration_s`. Drawn from the person's own generator (see People)."""
+
+    duration_s: float
+    radius_m: float
+    speed_m_s: float = 0.5
+    pause_s: tuple[float, float] = (0.5, 2.0)  # uniform range of the pause at each point
+
+    def __post_init__(self) -> None:
+        _nonnegative(self.duration_s, "Loiter.duration_s")
+        _nonnegative(self.radius_m, "Loiter.radius_m")
+        _positive(self.speed_m_s, "Loiter.speed_m_s")
+        lo, hi = self.pause_s
+        _nonnegative(lo, "Loiter.pause_s[0]")
+        if hi < lo:
+            raise PeopleError(f"Loiter.pause_s must be (low, high) with low <= high, got {self.pause_s!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class Fall:
+    """Fall over backwards (pivoting on the feet) within `duration_s` and stay lying on the floor. Must be last."""
+
+    duration_s: float = 1.0
+
+    def __post_init__(self) -> None:
+        _positive(self.duration_s, "Fall.duration_s")
+
+
+@dataclass(frozen=True, slots=True)
+class Pick:
+    """Take the named free body into the right hand: over `duration_s` the arm comes forward and the body moves
+    from where it lies into the hand (in a straight line: walk up to it first); it follows the hand until Place."""
+
+    body: str
+    duration_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        _nonnegative(self.duration_s, "Pick.duration_s")
+
+
+@dataclass(frozen=True, slots=True)
+class Place:
+    """Put the carried body down: over `duration_s` it moves from the hand (in a straight line: walk up first) to
+    `to_xy_m` with its origin at `height_m` (for the scene's balls and boxes, the centre: table top + half height),
+    and is let go there with zero velocity; from then on physics moves it."""
+
+    to_xy_m: tuple[float, float]
+    height_m: float
+    duration_s: float = 0.5
+
+    def __post_init__(self) -> None:
+        _xy(self.to_xy_m, "Place.to_xy_m")
+        if not math.isfinite(self.height_m):
+            raise PeopleError(f"Place.height_m must be finite, got {self.height_m!r}")
+        _nonnegative(self.duration_s, "Place.duration_s")
+
+
+Action = Union[Walk, Stand, Turn, RaiseHand, CoverLens, WaitUntil, Loiter, Fall, Pick, Place]
+ACTION_TYPES = (Walk, Stand, Turn, RaiseHand, CoverLens, WaitUntil, Loiter, Fall, Pick, Place)
+
+SKIN_RGBA: RGBA = (0.85, 0.66, 0.53, 1.0)
+SHIRT_RGBA: RGBA = (0.22, 0.38, 0.72, 1.0)
+TROUSERS_RGBA: RGBA = (0.20, 0.21, 0.27, 1.0)
+
+
+def _rgba(value: object, what: str) -> None:
+    if not (isinstance(value, (tuple, list)) and len(value) == 4 and all(0.0 <= float(v) <= 1.0 for v in value)):
+        raise PeopleError(f"{what} must be 4 numbers in [0, 1], got {value!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class PersonConfig:
+    """One person: where they start, what they look like, and their script (played from `start_s`; they stand still
+    before it and after its last action)."""
+
+    name: str
+    start_xy_m: tuple[float, float]
+    start_yaw_deg: float = 0.0
+    height_m: float = 1.75
+    shirt_rgba: RGBA = SHIRT_RGBA
+    trousers_rgba: RGBA = TROUSERS_RGBA
+    skin_rgba: RGBA = SKIN_RGBA
+    start_s: float = 0.0
+    actions: tuple[Action, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not NAME_PATTERN.match(self.name):
+            raise PeopleError(f"person name {self.name!r} must match {NAME_PATTERN.pattern} "
+                              "(it becomes part of MuJoCo names)")
+        _xy(self.start_xy_m, f"person {self.name!r}: start_xy_m")
+        if not math.isfinite(self.start_yaw_deg):
+            raise PeopleError(f"person {self.name!r}: start_yaw_deg must be finite")
+        if not 0.5 <= self.height_m <= 2.5:
+            raise PeopleError(f"person {self.name!r}: height_m must be in [0.5, 2.5], got {self.height_m!r}")
+        for field_name in ("shirt_rgba", "trousers_rgba", "skin_rgba"):
+            _rgba(getattr(self, field_name), f"person {self.name!r}: {field_name}")
+        _nonnegative(self.start_s, f"person {self.name!r}: start_s")
+        check_sequence(self)
+
+
+def check_sequence(config: PersonConfig) -> None:
+    """Sequence rules that need no model: Place only while carrying, one body at a time, no lens covering with the
+    carrying hand, Fall last."""
+    carrying: str | None = None
+    for i, action in enumerate(config.actions):
+        where = f"person {config.name!r}, action {i} ({type(action).__name__})"
+        if not isinstance(action, ACTION_TYPES):
+            raise PeopleError(f"{where}: not an action; expected one of {[t.__name__ for t in ACTION_TYPES]}")
+        if isinstance(action, Pick):
+            if carrying is not None:
+                raise PeopleError(f"{where}: already carrying {carrying!r}; Place it first")
+            carrying = action.body
+        elif isinstance(action, Place):
+            if carrying is None:
+                raise PeopleError(f"{where}: Place without a Pick before it")
+            carrying = None
+        elif isinstance(action, CoverLens) and carrying is not None:
+            raise PeopleError(f"{where}: the right hand is carrying {carrying!r}; Place it before covering a lens")
+        elif isinstance(action, Fall) and i != len(config.actions) - 1:
+            raise PeopleError(f"{where}: Fall must be the last action (the person stays on the floor)")

@@ -1,0 +1,66 @@
+"""The Ray engine: the same metrics as the local pool on a small batch, and a local Ray that listens on loopback only."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("ray", reason="Ray is an optional extra of rigbench: pip install 'rigbench[ray]' (make setup does)")
+
+from scenarios.batch import TIMING_COLUMNS, expand, run_batch  # noqa: E402
+from scenarios.batch.ray_engine import RayEngine  # noqa: E402
+
+TINY = """\
+name: {name}
+duration_s: 0.6
+world: {{scene: lab, robot: patrolbot}}
+rig: {{units: [front], width_px: 64, height_px: 48, focal_px: 49.4, depth_units: [front], ultrasonic: false}}
+{extra}
+motion: {{kind: velocity, v_m_s: 0.3, omega_rad_s: 0.2}}
+odometry: {{scale_error_left: 0.01, scale_error_right: -0.01, slip_sigma: 0.02}}
+scorer: drive
+criteria:
+  - {{metric: frames_ratio_min, success: ">= 1.0"}}
+"""
+LOOPBACK = {"127.0.0.1", "::1", "::ffff:127.0.0.1"}
+
+
+def _listening_addresses_of_children() -> set[str]:
+    """Local addresses that this process's descendants (Ray's GCS, raylet, workers) listen on."""
+    import psutil
+
+    me = psutil.Process()
+    pids = {p.pid for p in me.children(recursive=True)} | {me.pid}
+    return {c.laddr.ip for c in psutil.net_connections(kind="inet")
+            if c.status == psutil.CONN_LISTEN and c.pid in pids}
+
+
+def _comparable(doc: dict) -> dict:
+    return {"status": doc["status"], "error": doc.get("error"), "frames": doc["frames"],
+            "metrics": {k: v for k, v in doc["metrics"].items() if k not in TIMING_COLUMNS}}
+
+
+def test_ray_engine_matches_the_local_pool_and_stays_on_loopback(tmp_path: Path) -> None:
+    (tmp_path / "drive.yaml").write_text(TINY.format(name="t/drive", extra=""))
+    (tmp_path / "raises.yaml").write_text(TINY.format(
+        name="t/raises", extra="cameras:\n  - {name: extra, mount: no_such_site, width_px: 32, height_px: 24}"))
+    plan = expand([str(tmp_path / "drive.yaml"), str(tmp_path / "raises.yaml")], seeds=[0, 1])
+    local = run_batch(plan, tmp_path / "local", engine="local", workers=2, progress=False)
+    assert local.exit_code == 3 and (local.passed, local.errors) == (2, 2)
+
+    ray_docs: dict[str, dict] = {}
+    listening: set[str] = set()
+
+    def on_result(run, doc) -> None:  # called while Ray is up: check what it listens on
+        ray_docs[run.run_id] = doc
+        listening.update(_listening_addresses_of_children())
+
+    RayEngine(workers=2).execute(plan.runs, tmp_path / "ray", on_result)
+    assert listening and listening <= LOOPBACK, f"local Ray listens on {sorted(listening)}"
+    for run in plan.runs:
+        local_doc = json.loads((tmp_path / "local" / "runs" / run.run_id / "metrics.json").read_text())
+        ray_file = json.loads((tmp_path / "ray" / "runs" / run.run_id / "metrics.json").read_text())
+        assert _comparable(ray_docs[run.run_id]) == _comparable(ray_file) == _comparable(local_doc), run.run_id
+    assert ray_docs["t__raises/seed_0"]["error"].startswith("WorldBuildError")
