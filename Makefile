@@ -14,7 +14,7 @@ export MESA_SHADER_CACHE_DIR := $(CURDIR)/.cache/mesa
 export RAY_USAGE_STATS_ENABLED := 0
 export MPLBACKEND := Agg
 
-.PHONY: setup demo test test-unit bench clean
+.PHONY: setup demo test bench baseline clean
 
 $(BIN)/.installed: pyproject.toml constraints.txt .ci/system-deps
 	bash .ci/system-deps
@@ -30,12 +30,26 @@ setup: $(BIN)/.installed
 demo: setup
 	$(BIN)/rigbench run drive/office_loop --out out/demo --rerun out/demo/recording.rrd
 
+# The tests, then the smoke batch and the regression gate against the committed baseline. A run that fails its
+# criteria (batch exit 1) is left to the gate, which compares pass rates and every metric with the baseline and
+# names what moved; a run that errors (exit 3) stops here.
+SMOKE_OUT := out/ci/smoke
 test: setup
 	$(BIN)/pytest -q -n 2
+	rm -rf $(SMOKE_OUT)
+	$(BIN)/rigbench batch smoke --workers 2 --out $(SMOKE_OUT) || [ $$? -eq 1 ]
+	$(BIN)/rigbench check $(SMOKE_OUT) --baseline scenarios/baselines/smoke.json
+
+# A new smoke baseline after an intended change of results (review the diff of the JSON before committing it).
+baseline: setup
+	rm -rf $(SMOKE_OUT)
+	$(BIN)/rigbench batch smoke --workers 2 --out $(SMOKE_OUT) || [ $$? -eq 1 ]
+	$(BIN)/rigbench baseline $(SMOKE_OUT) --out scenarios/baselines/smoke.json
 
 bench: setup
 	$(BIN)/rigbench bench render
 	$(BIN)/rigbench bench algorithms
+	$(BIN)/rigbench bench batch
 
 clean:
 	rm -rf $(VENV) .cache out

@@ -241,6 +241,10 @@ else:
 
 
 def main() -> None:
+    # A scenario may name its own selection method by import path (`mypolicies:MyPolicy`): modules in the current
+    # folder resolve as they would with `python -m`, after everything installed (appended, never shadowing).
+    if os.getcwd() not in sys.path:
+        sys.path.append(os.getcwd())
     try:
         app()
     except KeyboardInterrupt:

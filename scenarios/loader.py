@@ -178,7 +178,7 @@ def _check_people(spec: ScenarioSpec, file: str) -> None:
 
 
 def _check_selection(spec: ScenarioSpec, file: str) -> None:
-    from algorithms.camera_selection import PolicyLoadError, resolve_factory
+    from algorithms.camera_selection import PolicyLoadError, load_policy, resolve_factory
     from scenarios.selection import camera_rates, method_params, resolve_camera, selection_cameras, selection_rate_hz
 
     sel = spec.selection
@@ -217,4 +217,8 @@ def _check_selection(spec: ScenarioSpec, file: str) -> None:
     if template is not None and not Path(template).is_file():
         raise ScenarioError(file, "selection.params.template_path", f"no template image at {template} "
                             "(relative paths are taken from scenes/)")
+    try:  # building the method checks its parameters (names, types, ranges) before anything runs
+        load_policy(sel.import_path, params)
+    except (PolicyLoadError, ValueError, TypeError) as exc:
+        raise ScenarioError(file, "selection.params", str(exc)) from None
 

@@ -2,8 +2,9 @@
 <!--
   rigbench HRC cell (paper 001): a 4 x 4 m fenced manufacturing cell with a work table, two static robot arms
   (primitives), coloured bricks with high-contrast fiducial marks, a foam ball ("ball"), a green box
-  ("green_box") and the template target ("target_brick"; template image textures/target_brick_template.png,
-  its top face), all three free bodies; four fixed cameras cam_1 .. cam_4 look at the table.
+  ("green_box") and the identification target ("target_brick": a 0.6 x 0.3 x 0.18 m parts crate in the bricks'
+  livery, on the table; template image textures/target_brick_template.png, its top face), all
+  three free bodies; four fixed cameras cam_1 .. cam_4 look at the table.
   Sites: spawn, person_start, table_centre.
 -->
 <mujoco model="hrc_cell">
@@ -102,13 +103,13 @@
     <geom name="arm_2_joint_3" class="static" type="sphere" pos="0.1632 -0.0619 1.25" size="0.052" material="arm_joint"/>
     <geom name="arm_2_gripper" class="static" type="box" pos="0.1162 -0.0448 1.07" size="0.05 0.015 0.03" euler="0 0 160" material="arm_joint"/>
     <!-- coloured bricks with fiducial marks (static), 0.20 x 0.10 x 0.06 m -->
-    <geom name="brick_0" class="static" type="box" pos="-0.3 -0.25 0.83" size="0.1 0.05 0.03" material="brick_red"/>
-    <geom name="brick_1" class="static" type="box" pos="-0.05 -0.3 0.83" size="0.1 0.05 0.03" euler="0 0 15" material="brick_blue"/>
+    <geom name="brick_0" class="static" type="box" pos="-0.45 -0.3 0.83" size="0.1 0.05 0.03" material="brick_red"/>
+    <geom name="brick_1" class="static" type="box" pos="-0.5 -0.05 0.83" size="0.1 0.05 0.03" euler="0 0 15" material="brick_blue"/>
     <geom name="brick_2" class="static" type="box" pos="0.25 0.2 0.83" size="0.1 0.05 0.03" euler="0 0 -30" material="brick_yellow"/>
     <geom name="brick_3" class="static" type="box" pos="0.1 0.3 0.83" size="0.1 0.05 0.03" euler="0 0 90" material="brick_red"/>
     <geom name="brick_4" class="static" type="box" pos="-0.35 0.12 0.83" size="0.1 0.05 0.03" euler="0 0 40" material="brick_blue"/>
-    <geom name="brick_5" class="static" type="box" pos="0.35 -0.05 0.83" size="0.1 0.05 0.03" material="brick_yellow"/>
-    <geom name="brick_6" class="static" type="box" pos="0.35 -0.05 0.89" size="0.1 0.05 0.03" euler="0 0 10" material="brick_red"/>
+    <geom name="brick_5" class="static" type="box" pos="0.45 0.05 0.83" size="0.1 0.05 0.03" material="brick_yellow"/>
+    <geom name="brick_6" class="static" type="box" pos="0.45 0.05 0.89" size="0.1 0.05 0.03" euler="0 0 10" material="brick_red"/>
     <!-- side furniture: a parts rack and a cabinet inside the fence -->
     <geom name="parts_rack" class="static" type="box" pos="1.8 0 0.8" size="0.4 0.2 0.8" euler="0 0 -90" material="rack"/>
     <geom name="cabinet_cell" class="static" type="box" pos="-1.7 -1.3 0.6" size="0.29 0.25 0.6" euler="0 0 90" material="cabinet"/>
@@ -123,9 +124,11 @@
       <freejoint name="green_box_free"/>
       <geom name="green_box_geom" class="static" type="box" pos="0 0 0" size="0.075 0.05 0.04" material="green_box" density="300"/>
     </body>
-    <body name="target_brick" pos="0.2 -0.28 0.83" euler="0 0 -10">
+    <!-- The target is crate-sized: a brick of 0.2 m covers about 20 px of these 320 x 240 cameras, too few for SIFT to
+         match its template at all (measured: about one ratio-test match per frame, whatever the camera). -->
+    <body name="target_brick" pos="0.05 -0.22 0.89" euler="0 0 0">
       <freejoint name="target_brick_free"/>
-      <geom name="target_brick_geom" class="static" type="box" pos="0 0 0" size="0.1 0.05 0.03" material="target_brick" density="600"/>
+      <geom name="target_brick_geom" class="static" type="box" pos="0 0 0" size="0.3 0.15 0.09" material="target_brick" density="600"/>
     </body>
     <!-- four fixed surveillance cameras around the cell, 2.0 - 2.4 m high, looking at the table (fovy 50) -->
     <camera name="cam_1" pos="1.8 -1.8 2.3" xyaxes="0.7071 0.7071 0 -0.359 0.359 0.8615" fovy="50"/>

@@ -32,7 +32,7 @@ import numpy.typing as npt
 SEED = 20_240_611
 TEXTURES_DIR = Path(__file__).resolve().parent / "textures"
 PNG_PARAMS = (cv2.IMWRITE_PNG_COMPRESSION, 6)  # 9 is 15x slower for 6 % fewer bytes
-TARGET_BRICK_FACE_PX = (256, 128)  # (width, height) in the template of target_brick's top face (0.20 x 0.10 m)
+TARGET_BRICK_FACE_PX = (256, 128)  # (width, height) in the template of target_brick's top face (0.60 x 0.30 m)
 
 Image = npt.NDArray[np.uint8]  # (H, W) grey or (H, W, 3) BGR, as cv2 writes it
 FONTS = (cv2.FONT_HERSHEY_SIMPLEX, cv2.FONT_HERSHEY_DUPLEX, cv2.FONT_HERSHEY_PLAIN, cv2.FONT_HERSHEY_COMPLEX)

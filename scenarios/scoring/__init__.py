@@ -25,7 +25,7 @@ SCORER_METRICS: dict[str, frozenset[str]] = {
         "occlusion_onset_s", "occluded", "oracle_agreement", "switched_to_index", "oracle_best_index", "switches",
         "frames_ratio_min", "rtf"}),
     "camera_select": frozenset(
-        {"segments", "frames_ratio_min", "rtf"}
+        {"segments", "segments_scored", "identification_segments_scored", "frames_ratio_min", "rtf"}
         | {f"{p}{k}" for p in ("", "identification_")
            for k in ("top1_agreement", "top2_agreement", "second_best_fraction", "top1_count", "second_best_count")}),
 }

@@ -57,16 +57,21 @@ class CameraSelectScorer:
         self._world = world
         self._prev: dict[str, tuple[np.ndarray, dict[str, np.ndarray]]] = {}
         self.method_segments: list[SegmentSelection] = []
+        # For a policy that reports no SegmentSelection (any SelectionPolicy): its main camera at each segment's
+        # end ranks first, the others follow by their mean score over the segment.
+        self.fallback_segments: list[SegmentSelection] = []
+        self._sums = {c: 0.0 for c in self.cameras}
+        self._ticks = 0
+        self._start_s: float | None = None
 
     def _object_poses(self, truth: Truth) -> dict[str, np.ndarray]:
-        """Pose of each object of interest: a free body's own, an actor's from its first part."""
+        """Pose of each object of interest: a free body's own, a person's trunk."""
         out = {}
         for name in self.objects:
             if name in truth.T_world_object:
                 out[name] = truth.T_world_object[name]
-            else:
-                part = next(k for k in sorted(truth.T_world_object) if k.startswith(f"{name}."))
-                out[name] = truth.T_world_object[part]
+            else:  # a person: the trunk's motion stands for the whole figure
+                out[name] = truth.T_world_object[f"{name}.body"]
         return out
 
     def observe(self, obs: Observation, truth: Truth, selection: Selection | None = None) -> dict[str, float]:
@@ -91,24 +96,51 @@ class CameraSelectScorer:
         segment = selection.debug.get("segment") if selection.debug else None
         if isinstance(segment, SegmentSelection):
             self.method_segments.append(segment)
+        self._fallback_segment(selection)
         series = {f"oracle/tracking/{c}": v for c, v in tracking.items()}
         series.update({f"oracle/identification/{c}": v for c, v in identification.items()})
         return series
 
+    def _fallback_segment(self, selection: Selection) -> None:
+        if self._start_s is None:
+            self._start_s = selection.stamp_s
+        for c in self.cameras:
+            self._sums[c] += float(selection.scores.get(c, 0.0))
+        self._ticks += 1
+        if self._ticks < self.frames_per_segment:
+            return
+        means = {c: v / self._ticks for c, v in self._sums.items()}
+        others = sorted((c for c in self.cameras if c != selection.main_camera), key=lambda c: -means[c])
+        ranking = (selection.main_camera, *others)
+        self.fallback_segments.append(SegmentSelection(len(self.fallback_segments), self._start_s, selection.stamp_s,
+                                                       ranking, (), means, {}))
+        self._sums = {c: 0.0 for c in self.cameras}
+        self._ticks, self._start_s = 0, None
+
     def finish(self) -> dict[str, float]:
-        oracle_tracking = self.tracking.rankings()
-        oracle_ident = self.identification.rankings()
-        n = min(len(self.method_segments), len(oracle_tracking))
+        tracking, ident = self.tracking.segments, self.identification.segments
+        method_segments = self.method_segments or self.fallback_segments
+        n = min(len(method_segments), len(tracking))
         if n == 0:
-            raise RuntimeError("no complete segment: the run is shorter than one segment, or the method reports none")
-        method = self.method_segments[:n]
-        metrics = {"segments": float(n)}
-        metrics.update(segment_agreement([s.tracking_ranking for s in method], oracle_tracking[:n]))
+            raise RuntimeError("no complete segment: the run is shorter than one segment")
+        method = method_segments[:n]
+        # A segment where no camera sees anything the oracle looks for (nothing of interest moving, or the template
+        # object hidden everywhere) has no best view: it is left out of the agreement rather than ranked by ties.
+        scored = [i for i in range(n) if max(tracking[i].scores.values()) > 0]
+        metrics = {"segments": float(n), "segments_scored": float(len(scored))}
+        if scored:
+            metrics.update({k: v for k, v in segment_agreement(
+                [method[i].tracking_ranking for i in scored], [tracking[i].ranking for i in scored]).items()
+                if k != "segments"})
         if all(s.identification_ranking for s in method) and self.template_geoms.size:
-            ident = segment_agreement([s.identification_ranking for s in method], oracle_ident[:n])
-            metrics.update({f"identification_{k}": v for k, v in ident.items() if k != "segments"})
+            seen = [i for i in range(n) if max(ident[i].scores.values()) > 0]
+            metrics["identification_segments_scored"] = float(len(seen))
+            if seen:
+                agreement = segment_agreement([method[i].identification_ranking for i in seen],
+                                              [ident[i].ranking for i in seen])
+                metrics.update({f"identification_{k}": v for k, v in agreement.items() if k != "segments"})
         if self.out_dir is not None:
-            self._write_outputs(method, oracle_tracking[:n], oracle_ident[:n])
+            self._write_outputs(method, [t.ranking for t in tracking[:n]], [t.ranking for t in ident[:n]])
         return {k: float(v) for k, v in metrics.items()}
 
     def _write_outputs(self, method: list[SegmentSelection], oracle_tracking, oracle_ident) -> None:

@@ -3,7 +3,8 @@ description: Every scenario at its own settings (full length and resolution), se
 seeds: [0, 1, 2, 3, 4]
 runs:
   - scenario: drive/office_loop
-  # Camera-switch scenarios: enabled when they land.
-  # - scenario: camera_switch/static_block
-  # - scenario: camera_switch/dynamic_forward
-  # - scenario: camera_select/hrc_testbed
+  - scenario: camera_switch/static_block
+  - scenario: camera_switch/static_block_hand
+  - scenario: camera_switch/dynamic_forward
+  - scenario: camera_switch/dynamic_forward_stop
+  - scenario: camera_select/hrc_testbed

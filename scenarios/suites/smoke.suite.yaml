@@ -15,10 +15,23 @@ runs:
       - rig.focal_px=123.5
       - "cameras=[{name: floor, preset: floor_camera}]"
       - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: path_length_m, success: ">= 2.5", acceptable: ">= 2.0"}, {metric: odom_ate_m, success: "<= 0.05", acceptable: "<= 0.1"}, {metric: odom_heading_drift_deg, success: "<= 3", acceptable: "<= 5"}]'
-  # Camera-switch and camera-select scenarios: enabled when they land.
-  # - scenario: camera_switch/static_block
-  #   set: []
-  # - scenario: camera_switch/dynamic_forward
-  #   set: []
-  # - scenario: camera_select/hrc_testbed
-  #   set: []
+  # Paper 000 at 160x120: the ORB cap scales with the image area (500 -> 125), so the velocity map's fixed
+  # histogram range [0, orb_features] keeps its meaning; 10-12 s covers the block and the switch.
+  - scenario: camera_switch/static_block
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, "selection.params={orb_features: 125}",
+          duration_s=10]
+  - scenario: camera_switch/static_block_hand
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, "selection.params={orb_features: 125}",
+          duration_s=10]
+  - scenario: camera_switch/dynamic_forward
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, "selection.params={orb_features: 125}",
+          duration_s=12]
+  # Paper 001: five 2 s segments at 160x120 (the full scenario has fifty at 320x240).
+  - scenario: camera_select/hrc_testbed
+    set:
+      - duration_s=10.1
+      - "cameras=[{name: cam_1, mount: scene, width_px: 160, height_px: 120, hfov_deg: 45, rate_hz: 30, kind: grey},
+                  {name: cam_2, mount: scene, width_px: 160, height_px: 120, hfov_deg: 45, rate_hz: 30, kind: grey},
+                  {name: cam_3, mount: scene, width_px: 160, height_px: 120, hfov_deg: 45, rate_hz: 30, kind: grey},
+                  {name: cam_4, mount: scene, width_px: 160, height_px: 120, hfov_deg: 45, rate_hz: 30, kind: grey}]"
+      - 'criteria=[{metric: segments, success: ">= 5"}, {metric: top1_agreement, success: ">= 0.4"}, {metric: top2_agreement, success: ">= 0.6"}, {metric: frames_ratio_min, success: ">= 1.0"}]'

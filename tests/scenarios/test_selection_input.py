@@ -85,3 +85,10 @@ def test_a_user_policy_is_named_by_import_path(tmp_path: Path) -> None:
     spec = load("camera_switch/static_block", ["selection.method=algorithms.camera_selection:KeepMain"])
     assert spec.selection.import_path == "algorithms.camera_selection:KeepMain"
     assert load("camera_switch/static_block").selection.import_path.endswith(":VelocityMapSelector")
+
+
+def test_unknown_method_parameters_are_refused_at_load(tmp_path: Path) -> None:
+    path = _write(tmp_path, _with(STATIC, selection__params={"orb_featurez": 100}))
+    with pytest.raises(ScenarioError) as info:
+        load(str(path))
+    assert info.value.field == "selection.params" and "orb_featurez" in info.value.message
