@@ -165,7 +165,7 @@ class Recording:
             if vis is not None:
                 rec.log(f"/metrics/visibility/{name}", rr.Scalars(vis.static_fraction))
 
-    def log_selection(self, selection: Selection, series: dict[str, float]) -> None:
+    def log_selection(self, selection: Selection) -> None:
         """The method's view of this tick: static and moving features on each image, the main camera framed, the
         queue histograms. (The main camera and the oracle's best index, as series, come with `log`.)"""
         rec = self.rec

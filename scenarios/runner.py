@@ -139,7 +139,7 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
                 if recording is not None:
                     recording.log(obs, truth, series)
                     if selection is not None:
-                        recording.log_selection(selection, series)
+                        recording.log_selection(selection)
             world.step()
         metrics = scorer.finish()
         metrics.update(motion.metrics())

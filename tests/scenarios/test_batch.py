@@ -237,7 +237,11 @@ def test_ctrl_c_stops_the_workers_and_keeps_what_finished(tmp_path: Path) -> Non
     assert (s["planned"], s["runs"], s["passed"]) == (4, 2, 2), output
     assert pq.read_table(out / "results.parquet").num_rows == 2
     assert not list((out / "runs" / "z__long").rglob("metrics.json"))  # interrupted runs leave no result
-    assert _live_processes_in_group(proc.pid) == []  # no worker of the batch is left running
+    # No worker of the batch is left running (a killed child may take a moment to exit on a loaded machine).
+    deadline = time.monotonic() + 10
+    while _live_processes_in_group(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert _live_processes_in_group(proc.pid) == []
 
 
 def _live_processes_in_group(pgid: int) -> list[int]:

@@ -245,6 +245,11 @@ def test_two_people_get_distinct_ids_in_segmentation() -> None:
     seg = _segmentation(world.model, world.data, ["overview"])["overview"]
     seen = ids[seg[seg >= 0]]
     assert np.count_nonzero(seen == 0) > 20 and np.count_nonzero(seen == 1) > 20
+    # Visibility truth groups each person's parts into one actor, with that person's own pixel fraction.
+    vis = classes.visibility(seg)
+    assert set(vis.actors) == {"person.alice", "person.bob"}
+    assert vis.actors["person.alice"] == pytest.approx(np.count_nonzero(seen == 0) / seg.size)
+    assert vis.occluder in vis.actors and sum(vis.actors.values()) == pytest.approx(vis.dynamic_fraction)
 
 
 def _trajectory(seed: int) -> np.ndarray:
