@@ -224,7 +224,10 @@ def test_ctrl_c_stops_the_workers_and_keeps_what_finished(tmp_path: Path) -> Non
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "scenarios.cli", "batch", str(tmp_path / "short.yaml"),
                              str(tmp_path / "long.yaml"), "--seeds", "0-1", "--workers", "2", "--out", str(out)],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True,
+                            # A shell running this suite in the background hands its children SIGINT ignored, and
+                            # Python keeps an ignored SIGINT: give the batch the terminal's default back.
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     short = [out / "runs" / "a__short" / f"seed_{s}" / "metrics.json" for s in (0, 1)]
     deadline = time.monotonic() + 60
     while not all(p.exists() for p in short) and time.monotonic() < deadline and proc.poll() is None:
