@@ -231,13 +231,9 @@ def _report(result: dict, json_out: bool) -> None:
     Console().print(table)
 
 
-try:  # check, baseline, report (scenarios/cli_gate.py)
-    from scenarios.cli_gate import register as _register_gate  # noqa: E402
-except ModuleNotFoundError as _exc:  # until that module lands
-    if _exc.name != "scenarios.cli_gate":
-        raise
-else:
-    _register_gate(app)
+from scenarios.cli_gate import register as _register_gate  # noqa: E402  - check, baseline, report
+
+_register_gate(app)
 
 
 def main() -> None:

@@ -14,7 +14,7 @@ from typing import Any
 
 from algorithms.camera_selection import Selection, SelectionPolicy, load_policy
 from algorithms.types import Observation
-from scenarios.build import camera_spec
+from scenarios.build import camera_spec, rig_config
 from scenarios.spec import ScenarioSpec
 from sim.assets import SCENES_DIR
 
@@ -24,11 +24,12 @@ DEFAULT_WINDOW_S = 2.0
 def camera_rates(spec: ScenarioSpec) -> dict[str, float]:
     """Every camera sensor of the scenario and its frame rate (Hz)."""
     out: dict[str, float] = {}
-    if spec.rig is not None:
-        for unit in spec.rig.units:
-            out[f"{unit}/left"] = spec.rig.rate_hz
-            if spec.rig.right_images or (unit in spec.rig.depth_units and spec.rig.depth_model == "stereo"):
-                out[f"{unit}/right"] = spec.rig.rate_hz
+    rig = rig_config(spec)
+    if rig is not None:
+        for unit in rig.units:
+            out[f"{unit}/left"] = rig.rate_hz
+            if rig.renders_right(unit):
+                out[f"{unit}/right"] = rig.rate_hz
     for cam in spec.cameras:
         out[cam.name] = camera_spec(cam).rate_hz
     return out

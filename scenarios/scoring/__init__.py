@@ -11,23 +11,20 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from scenarios.scoring.drive import DRIVE_METRICS, DriveScorer
+from scenarios.scoring.switching import SEGMENT_METRICS, SWITCH_METRICS
 
 if TYPE_CHECKING:
     from scenarios.spec import ScenarioSpec
     from sim.sensors import SensorSuite
     from sim.world import World
 
-# Metric names per scorer, known without importing the simulator (the loader checks criteria against them).
+# Metric names per scorer (the loader checks criteria against them).
 SCORER_METRICS: dict[str, frozenset[str]] = {
     "drive": DRIVE_METRICS,
-    "camera_switch": frozenset({
-        "chose_oracle_best", "chose_oracle_top2", "switch_latency_s", "false_switches", "lost_fraction", "switched",
-        "occlusion_onset_s", "occluded", "oracle_agreement", "switched_to_index", "oracle_best_index", "switches",
-        "frames_ratio_min", "rtf"}),
+    "camera_switch": SWITCH_METRICS | {"oracle_best_index", "frames_ratio_min", "rtf"},
     "camera_select": frozenset(
         {"segments", "segments_scored", "identification_segments_scored", "frames_ratio_min", "rtf"}
-        | {f"{p}{k}" for p in ("", "identification_")
-           for k in ("top1_agreement", "top2_agreement", "second_best_fraction", "top1_count", "second_best_count")}),
+        | SEGMENT_METRICS | {f"identification_{k}" for k in SEGMENT_METRICS - {"segments"}}),
 }
 
 
