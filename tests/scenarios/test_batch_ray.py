@@ -11,19 +11,8 @@ pytest.importorskip("ray", reason="Ray is an optional extra of rigbench: pip ins
 
 from scenarios.batch import TIMING_COLUMNS, expand, run_batch  # noqa: E402
 from scenarios.batch.ray_engine import RayEngine  # noqa: E402
+from tests.scenarios.test_batch import write_scenario  # noqa: E402  - the same tiny scenarios as the local tests
 
-TINY = """\
-name: {name}
-duration_s: 0.6
-world: {{scene: lab, robot: patrolbot}}
-rig: {{units: [front], width_px: 64, height_px: 48, focal_px: 49.4, depth_units: [front], ultrasonic: false}}
-{extra}
-motion: {{kind: velocity, v_m_s: 0.3, omega_rad_s: 0.2}}
-odometry: {{scale_error_left: 0.01, scale_error_right: -0.01, slip_sigma: 0.02}}
-scorer: drive
-criteria:
-  - {{metric: frames_ratio_min, success: ">= 1.0"}}
-"""
 LOOPBACK = {"127.0.0.1", "::1", "::ffff:127.0.0.1"}
 
 
@@ -43,9 +32,9 @@ def _comparable(doc: dict) -> dict:
 
 
 def test_ray_engine_matches_the_local_pool_and_stays_on_loopback(tmp_path: Path) -> None:
-    (tmp_path / "drive.yaml").write_text(TINY.format(name="t/drive", extra=""))
-    (tmp_path / "raises.yaml").write_text(TINY.format(
-        name="t/raises", extra="cameras:\n  - {name: extra, mount: no_such_site, width_px: 32, height_px: 24}"))
+    write_scenario(tmp_path, "drive.yaml", "t/drive")
+    write_scenario(tmp_path, "raises.yaml", "t/raises",
+                   extra="cameras:\n  - {name: extra, mount: no_such_site, width_px: 32, height_px: 24}")
     plan = expand([str(tmp_path / "drive.yaml"), str(tmp_path / "raises.yaml")], seeds=[0, 1])
     local = run_batch(plan, tmp_path / "local", engine="local", workers=2, progress=False)
     assert local.exit_code == 3 and (local.passed, local.errors) == (2, 2)
