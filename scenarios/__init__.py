@@ -1,3 +1,5 @@
-"""rigbench scenarios: spec and loader, runner, scorers, recording and the command line."""
+"""rigbench scenarios: spec and loader, runner, families, batch, gate, recording and the command line."""
 
-__version__ = "0.1.0"
+from rigbench import __version__
+
+__all__ = ["__version__"]

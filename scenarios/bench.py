@@ -14,11 +14,11 @@ import time
 
 import numpy as np
 
-from sim import presets
-from sim.conventions import yaw_to_quat_wxyz
-from sim.render import NaiveRenderer, TiledRenderer, ViewRequest
-from sim.rig import RigConfig
-from sim.world import World, WorldConfig
+from rigbench.sim import presets
+from rigbench.sim.conventions import yaw_to_quat_wxyz
+from rigbench.sim.render import NaiveRenderer, TiledRenderer, ViewRequest
+from rigbench.sim.rig import RigConfig
+from rigbench.sim.world import World, WorldConfig
 
 BENCH_RIG = RigConfig(units=("front", "back", "left", "right"), depth_units=("front", "back"))
 BENCH_CAMERAS = (presets.floor_camera(), presets.xtion())

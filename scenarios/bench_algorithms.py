@@ -16,8 +16,8 @@ from collections.abc import Mapping, Sequence
 import cv2
 import numpy as np
 
-from algorithms.camera_selection import FeatureLifetimeSelector, MostFeatures, SelectionPolicy, VelocityMapSelector
-from algorithms.types import CameraIntrinsics, Frame
+from rigbench.algorithms.camera_selection import FeatureLifetimeSelector, MostFeatures, SelectionPolicy, VelocityMapSelector
+from rigbench.algorithms.types import CameraIntrinsics, Frame
 
 WIDTH_PX, HEIGHT_PX = 320, 240
 RATE_HZ = 18.0  # paper 000's Guidance rate

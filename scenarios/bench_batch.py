@@ -15,9 +15,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from scenarios.batch.execute import run_batch
-from scenarios.batch.plan import Plan, expand
-from scenarios.batch.table import TIMING_COLUMNS
+from rigbench.scenarios.batch.execute import run_batch
+from rigbench.scenarios.batch.plan import Plan, expand
+from rigbench.scenarios.batch.table import TIMING_COLUMNS
 
 
 def _metrics_by_run(out_dir: Path) -> dict[str, dict[str, float]]:

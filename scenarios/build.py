@@ -6,15 +6,15 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from scenarios.spec import CameraEntry, ScenarioSpec
-from sim import presets
-from sim.cameras import CameraSpec, camera_from_hfov
-from sim.odometry import EncoderParams
-from sim.render import TiledRenderer, ViewRequest
-from sim.rig import RigConfig
-from sim.robot_spec import ROBOT_SPECS
-from sim.sensors import SensorConfig
-from sim.world import World, WorldConfig
+from rigbench.scenarios.spec import CameraEntry, ScenarioSpec
+from rigbench.sim import presets
+from rigbench.sim.cameras import CameraSpec, camera_from_hfov
+from rigbench.sim.odometry import EncoderParams
+from rigbench.sim.render import TiledRenderer, ViewRequest
+from rigbench.sim.rig import RigConfig
+from rigbench.sim.robot_spec import ROBOT_SPECS
+from rigbench.sim.sensors import SensorConfig
+from rigbench.sim.world import World, WorldConfig
 
 
 def camera_spec(entry: CameraEntry) -> CameraSpec:
@@ -74,7 +74,7 @@ def scene_sites_xy(scene: str) -> dict[str, tuple[float, float]]:
     """Floor position of every site placed directly in the scene's worldbody (where the named markers live)."""
     import xml.etree.ElementTree as ET
 
-    from sim.assets import scene_path
+    from rigbench.sim.assets import scene_path
 
     root = ET.parse(scene_path(scene)).getroot()
     out = {}
@@ -91,9 +91,9 @@ def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str
     The jitter has its own random stream (scenario, seed, "people/jitter"), so it never shifts sensor noise."""
     if not spec.people.persons:
         return ()
-    from scenarios.selection import resolve_camera
-    from sim import people as P
-    from sim.seeding import rng_for
+    from rigbench.scenarios.selection import resolve_camera
+    from rigbench.sim import people as P
+    from rigbench.sim.seeding import rng_for
 
     sites = scene_sites_xy(spec.world.scene)
     names = camera_names  # sensor name -> compiled MuJoCo camera name (sim.world.WorldNames.cameras)

@@ -16,7 +16,7 @@ import typer  # noqa: E402
 from rich.console import Console  # noqa: E402
 from rich.table import Table  # noqa: E402
 
-from scenarios.errors import EXIT_BAD_INPUT, ScenarioError  # noqa: E402
+from rigbench.scenarios.errors import EXIT_BAD_INPUT, ScenarioError  # noqa: E402
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="rigbench: a MuJoCo testbed for multi-camera "
                   "robot perception.")
@@ -27,7 +27,7 @@ console = Console(stderr=True)
 
 def _load_or_exit(scenario: str, overrides: list[str] | None):
     """The validated scenario, or exit 2 with the file and field named (nothing imported or written beyond that)."""
-    from scenarios.loader import load
+    from rigbench.scenarios.loader import load
 
     try:
         return load(scenario, overrides or [])
@@ -41,7 +41,7 @@ def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios wit
              suite: Annotated[Optional[str], typer.Option(help="the runs of this suite (smoke, full, or a "
                                                           ".suite.yaml file)")] = None) -> None:
     """Scenarios known (scenarios/suites/**.yaml), or the runs of a suite."""
-    from scenarios.loader import load, scenario_names
+    from rigbench.scenarios.loader import load, scenario_names
 
     if suite is not None:
         _list_suite(suite)
@@ -60,8 +60,8 @@ def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios wit
 
 
 def _list_suite(suite: str) -> None:
-    from scenarios.batch import PlanError, expand, load_suite, suite_names, suite_path
-    from scenarios.loader import load
+    from rigbench.scenarios.batch import PlanError, expand, load_suite, suite_names, suite_path
+    from rigbench.scenarios.loader import load
 
     try:
         path = suite_path(suite)
@@ -97,7 +97,7 @@ def run_cmd(
 ) -> None:
     """Run one scenario and write metrics.json."""
     spec = _load_or_exit(scenario, set_)
-    from scenarios.runner import run  # the simulator is imported only for valid input
+    from rigbench.scenarios.runner import run  # the simulator is imported only for valid input
     seed = spec.seed if seed is None else seed
     out = out or Path("out/runs") / spec.name / f"seed_{seed}"
     console.print(f"running [bold]{spec.name}[/] seed {seed}: {spec.duration_s:g} s of sim time")
@@ -137,8 +137,8 @@ def batch_cmd(
 
     Exit codes: 0 all passed, 1 a run failed its criteria, 3 a run errored or timed out, 2 bad input, 130 Ctrl-C.
     """
-    from scenarios.batch import ENGINES, PlanError, expand, parse_seeds, run_batch
-    from scenarios.batch.ray_engine import RayUnavailableError
+    from rigbench.scenarios.batch import ENGINES, PlanError, expand, parse_seeds, run_batch
+    from rigbench.scenarios.batch.ray_engine import RayUnavailableError
 
     try:
         if engine not in ENGINES:
@@ -174,7 +174,7 @@ def snapshot_cmd(
 ) -> None:
     """Render one tick of every camera of a scenario into a labelled PNG."""
     spec = _load_or_exit(scenario, set_)
-    from scenarios.snapshot import snapshot
+    from rigbench.scenarios.snapshot import snapshot
 
     console.print(f"wrote {snapshot(spec, out)}")
 
@@ -186,7 +186,7 @@ def bench_render_cmd(
     naive_steps: Annotated[int, typer.Option(help="rig steps for the naive renderer (it is slow)")] = 12,
 ) -> None:
     """Rig steps per second: this renderer against one mujoco.Renderer per camera with MuJoCo's defaults."""
-    from scenarios.bench import bench_render
+    from rigbench.scenarios.bench import bench_render
 
     _report(bench_render(steps=steps, naive_steps=naive_steps), json_out)
 
@@ -197,7 +197,7 @@ def bench_algorithms_cmd(
     frames: Annotated[int, typer.Option(help="frames per method")] = 60,
 ) -> None:
     """Milliseconds per 4-camera frame for each camera-selection method."""
-    from scenarios.bench_algorithms import bench_algorithms
+    from rigbench.scenarios.bench_algorithms import bench_algorithms
 
     _report(bench_algorithms(frames=frames), json_out)
 
@@ -210,8 +210,8 @@ def bench_batch_cmd(
     ray: Annotated[bool, typer.Option("--ray/--no-ray", help="also run it on a local Ray")] = True,
 ) -> None:
     """Wall time of a suite with 1 and 2 local workers and on Ray: speed-up and per-run overheads."""
-    from scenarios.batch import PlanError, parse_seeds
-    from scenarios.bench_batch import bench_batch
+    from rigbench.scenarios.batch import PlanError, parse_seeds
+    from rigbench.scenarios.bench_batch import bench_batch
 
     try:
         result = bench_batch(suite=suite, seeds=parse_seeds(seeds) if seeds is not None else None, ray=ray)
@@ -231,7 +231,7 @@ def _report(result: dict, json_out: bool) -> None:
     Console().print(table)
 
 
-from scenarios.cli_gate import register as _register_gate  # noqa: E402  - check, baseline, report
+from rigbench.scenarios.cli_gate import register as _register_gate  # noqa: E402  - check, baseline, report
 
 _register_gate(app)
 

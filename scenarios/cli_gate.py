@@ -16,7 +16,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from scenarios.errors import EXIT_BAD_INPUT, EXIT_FAILED_CRITERIA, EXIT_PASSED
+from rigbench.scenarios.errors import EXIT_BAD_INPUT, EXIT_FAILED_CRITERIA, EXIT_PASSED
 
 _STYLE = {"ok": "green", "improved": "cyan", "REGRESSED": "bold red", "missing now": "bold red",
           "missing scenario": "bold red", "not in baseline": "yellow"}
@@ -53,7 +53,7 @@ def register(app: typer.Typer) -> None:
         json_out: Annotated[bool, typer.Option("--json", help="also print the verdicts as JSON on stdout")] = False,
     ) -> None:
         """Compare a batch with a committed baseline; exit 1 on any regression or anything missing."""
-        from scenarios.gate import GateInputError, check, default_baseline_path, gate_fails, load_baseline, \
+        from rigbench.scenarios.gate import GateInputError, check, default_baseline_path, gate_fails, load_baseline, \
             load_summary
 
         err = _console(stderr=True)
@@ -100,8 +100,8 @@ def register(app: typer.Typer) -> None:
         allow_errors: Annotated[bool, typer.Option(help="make a baseline even though some runs errored")] = False,
     ) -> None:
         """Write a baseline from a batch: expected = mean over seeds, tolerance from the seed spread."""
-        from scenarios.atomic import write_json
-        from scenarios.gate import GateInputError, default_baseline_path, make_baseline
+        from rigbench.scenarios.atomic import write_json
+        from rigbench.scenarios.gate import GateInputError, default_baseline_path, make_baseline
 
         err = _console(stderr=True)
         try:
@@ -124,8 +124,8 @@ def register(app: typer.Typer) -> None:
         out: Annotated[Optional[Path], typer.Option(help="HTML file to write (default DIR/report.html)")] = None,
     ) -> None:
         """Write a self-contained HTML page of a batch, with plots."""
-        from scenarios.gate import GateInputError
-        from scenarios.report import write_report
+        from rigbench.scenarios.gate import GateInputError
+        from rigbench.scenarios.report import write_report
 
         err = _console(stderr=True)
         try:

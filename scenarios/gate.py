@@ -42,8 +42,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from scenarios import __version__
-from scenarios.errors import ScenarioError
+from rigbench.scenarios import __version__
+from rigbench.scenarios.errors import ScenarioError
 
 Worse = Literal["higher", "lower", "both"]
 
@@ -240,7 +240,7 @@ CriteriaLookup = Callable[[str], Mapping[str, str] | None]
 
 def scenario_criteria(name: str) -> Mapping[str, str] | None:
     """{metric: success comparison} from the scenario file, or None when it cannot be loaded."""
-    from scenarios.loader import load  # imports the simulator's asset helpers: only when a baseline is made
+    from rigbench.scenarios.loader import load  # imports the simulator's asset helpers: only when a baseline is made
 
     try:
         spec = load(name)

@@ -10,13 +10,13 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from scenarios.errors import ScenarioError
-from scenarios.scoring import SCORER_METRICS
-from scenarios.spec import SELECTION_METHODS, ScenarioSpec
-from sim.assets import AssetError, scene_path
-from sim.rig import RigConfig, RigConfigError
+from rigbench.scenarios.errors import ScenarioError
+from rigbench.scenarios.scoring import SCORER_METRICS
+from rigbench.scenarios.spec import SELECTION_METHODS, ScenarioSpec
+from rigbench.sim.assets import AssetError, scene_path
+from rigbench.sim.rig import RigConfig, RigConfigError
 
-SUITES_DIR = Path(__file__).resolve().parent / "suites"
+SUITES_DIR = Path(__file__).resolve().parent / "suites"  # package data of rigbench.scenarios
 
 
 def scenario_names() -> list[str]:
@@ -149,7 +149,7 @@ def _scene_bodies(scene: str) -> set[str]:
 
 
 def _check_people(spec: ScenarioSpec, file: str) -> None:
-    from scenarios.selection import resolve_camera
+    from rigbench.scenarios.selection import resolve_camera
 
     sites = _scene_sites(spec.world.scene)
     bodies = _scene_bodies(spec.world.scene)
@@ -178,8 +178,8 @@ def _check_people(spec: ScenarioSpec, file: str) -> None:
 
 
 def _check_selection(spec: ScenarioSpec, file: str) -> None:
-    from algorithms.camera_selection import PolicyLoadError, load_policy, resolve_factory
-    from scenarios.selection import camera_rates, method_params, resolve_camera, selection_cameras, selection_rate_hz
+    from rigbench.algorithms.camera_selection import PolicyLoadError, load_policy, resolve_factory
+    from rigbench.scenarios.selection import camera_rates, method_params, resolve_camera, selection_cameras, selection_rate_hz
 
     sel = spec.selection
     if spec.scorer in ("camera_switch", "camera_select") and sel is None:

@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from scenarios.spec import MotionSpec
-from sim.drive import DriveController, WaypointFollower
-from sim.robot_spec import ROBOT_SPECS
-from sim.world import World
+from rigbench.scenarios.spec import MotionSpec
+from rigbench.sim.drive import DriveController, WaypointFollower
+from rigbench.sim.robot_spec import ROBOT_SPECS
+from rigbench.sim.world import World
 
 
 class Motion:

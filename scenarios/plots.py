@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
-from scenarios.atomic import write_bytes
-from scenarios.scoring.switching import SwitchTimeline, occlusion_onset_s
+from rigbench.scenarios.atomic import write_bytes
+from rigbench.scenarios.scoring.switching import SwitchTimeline, occlusion_onset_s
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

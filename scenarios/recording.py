@@ -11,12 +11,12 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from algorithms.camera_selection import Selection
-from algorithms.types import Observation
-from scenarios.spec import ScenarioSpec
-from sim.ground_truth import GeomClasses, Truth
-from sim.sensors import SensorSuite
-from sim.world import World
+from rigbench.algorithms.camera_selection import Selection
+from rigbench.algorithms.types import Observation
+from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.sim.ground_truth import GeomClasses, Truth
+from rigbench.sim.sensors import SensorSuite
+from rigbench.sim.world import World
 
 TIMELINE = "sim_time"
 
@@ -75,7 +75,7 @@ class Recording:
         self._odom_xyz: list[np.ndarray] = []
         self._calibration = suite.calibration()
         self.rec = rr.RecordingStream("rigbench", recording_id=f"{spec.name}")
-        from scenarios.selection import selection_cameras
+        from rigbench.scenarios.selection import selection_cameras
 
         self._selection_cameras = selection_cameras(spec) if spec.selection is not None else ()
         self.rec.save(str(self.path), default_blueprint=blueprint(list(self._calibration), self._selection_cameras))

@@ -37,8 +37,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from scenarios.atomic import write_bytes
-from scenarios.gate import GateInputError, load_summary
+from rigbench.scenarios.atomic import write_bytes
+from rigbench.scenarios.gate import GateInputError, load_summary
 
 PLOT_DPI = 80
 PLOT_COLUMNS = 4

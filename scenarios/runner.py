@@ -12,17 +12,17 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from scenarios import __version__
-from scenarios.atomic import write_json
-from scenarios.build import people_configs, sensor_config, waypoints_xy, world_config
-from scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RUN_ERROR
-from scenarios.motion import Motion
-from scenarios.scoring import make_scorer
-from scenarios.spec import ScenarioSpec, compare
-from scenarios.selection import SelectionHost
-from sim.seeding import rng_for
-from sim.sensors import SensorSuite
-from sim.world import World, compile_mjcf, compose
+from rigbench.scenarios import __version__
+from rigbench.scenarios.atomic import write_json
+from rigbench.scenarios.build import people_configs, sensor_config, waypoints_xy, world_config
+from rigbench.scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RUN_ERROR
+from rigbench.scenarios.motion import Motion
+from rigbench.scenarios.scoring import make_scorer
+from rigbench.scenarios.spec import ScenarioSpec, compare
+from rigbench.scenarios.selection import SelectionHost
+from rigbench.sim.seeding import rng_for
+from rigbench.sim.sensors import SensorSuite
+from rigbench.sim.world import World, compile_mjcf, compose
 
 CONTROL_RATE_HZ = 50.0
 
@@ -105,7 +105,7 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
     root, names = compose(config)
     persons = people_configs(spec, seed, names.cameras)
     if persons:
-        from sim.people import People, attach_people
+        from rigbench.sim.people import People, attach_people
 
         attach_people(persons)(root)
     world = World(compile_mjcf(root), names, config)
@@ -121,7 +121,7 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
         host = SelectionHost(spec) if spec.selection is not None else None
         scorer = make_scorer(spec, world, suite, out_dir)
         if rerun_path is not None:
-            from scenarios.recording import Recording  # rerun is only imported when a recording is asked for
+            from rigbench.scenarios.recording import Recording  # rerun is only imported when a recording is asked for
 
             recording = Recording(rerun_path, spec, world, suite)
         dt = world.model.opt.timestep

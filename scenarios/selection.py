@@ -12,11 +12,11 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from algorithms.camera_selection import Selection, SelectionPolicy, load_policy
-from algorithms.types import Observation
-from scenarios.build import camera_spec, rig_config
-from scenarios.spec import ScenarioSpec
-from sim.assets import SCENES_DIR
+from rigbench.algorithms.camera_selection import Selection, SelectionPolicy, load_policy
+from rigbench.algorithms.types import Observation
+from rigbench.scenarios.build import camera_spec, rig_config
+from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.sim.assets import scenes_dir
 
 DEFAULT_WINDOW_S = 2.0
 
@@ -67,7 +67,7 @@ def method_params(spec: ScenarioSpec) -> dict[str, Any]:
     params = dict(spec.selection.params) if spec.selection is not None else {}
     template = params.get("template_path")
     if isinstance(template, str) and not Path(template).is_absolute():
-        params["template_path"] = str(SCENES_DIR / template)
+        params["template_path"] = str(scenes_dir() / template)
     return params
 
 

@@ -7,10 +7,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from scenarios.build import sensor_config, world_config
-from scenarios.spec import ScenarioSpec
-from sim.sensors import SensorSuite
-from sim.world import World
+from rigbench.scenarios.build import sensor_config, world_config
+from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.sim.sensors import SensorSuite
+from rigbench.sim.world import World
 
 TILE_W, TILE_H = 320, 240
 

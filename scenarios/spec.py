@@ -10,7 +10,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from sim.rig import UNIT_NAMES
+from rigbench.sim.rig import UNIT_NAMES
 
 _COMPARISON = re.compile(r"^\s*(<=|>=|<|>|==)\s*(-?\d+(\.\d*)?([eE][-+]?\d+)?)\s*$")
 
@@ -195,10 +195,10 @@ class PeopleSpec(_Strict):
 
 # -- camera selection: the method under test, and the oracle it is scored against -----------------------------------
 SELECTION_METHODS = {
-    "velocity_map": "algorithms.camera_selection:VelocityMapSelector",  # paper 000
-    "feature_lifetime": "algorithms.camera_selection:FeatureLifetimeSelector",  # paper 001
-    "keep_main": "algorithms.camera_selection:KeepMain",
-    "most_features": "algorithms.camera_selection:MostFeatures",
+    "velocity_map": "rigbench.algorithms.camera_selection:VelocityMapSelector",  # paper 000
+    "feature_lifetime": "rigbench.algorithms.camera_selection:FeatureLifetimeSelector",  # paper 001
+    "keep_main": "rigbench.algorithms.camera_selection:KeepMain",
+    "most_features": "rigbench.algorithms.camera_selection:MostFeatures",
 }
 
 

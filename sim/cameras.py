@@ -12,8 +12,8 @@ from typing import Literal
 
 import numpy as np
 
-from algorithms.types import CameraIntrinsics
-from sim.conventions import fovy_deg_from_focal, intrinsics_from_fovy, vfov_from_hfov_deg
+from rigbench.algorithms.types import CameraIntrinsics
+from rigbench.sim.conventions import fovy_deg_from_focal, intrinsics_from_fovy, vfov_from_hfov_deg
 
 CameraKind = Literal["grey", "rgb"]
 

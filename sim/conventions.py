@@ -12,7 +12,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.types import CameraIntrinsics
+from rigbench.algorithms.types import CameraIntrinsics
 
 # T_glcam_cvcam: maps points in OpenCV camera coordinates to MuJoCo/OpenGL camera coordinates.
 T_GLCAM_CVCAM = np.diag([1.0, -1.0, -1.0, 1.0])

@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.types import CameraIntrinsics
+from rigbench.algorithms.types import CameraIntrinsics
 
 FloatImage = npt.NDArray[np.float32]
 

@@ -14,9 +14,9 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.types import Pose2D
-from sim.conventions import vfov_from_hfov_deg, wrap_angle
-from sim.robot_spec import RobotSpec
+from rigbench.algorithms.types import Pose2D
+from rigbench.sim.conventions import vfov_from_hfov_deg, wrap_angle
+from rigbench.sim.robot_spec import RobotSpec
 
 
 def _clamp(value: float, limit: float) -> float:

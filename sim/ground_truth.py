@@ -14,9 +14,9 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.types import Pose2D
-from sim.conventions import T_world_cvcamera
-from sim.people import person_of_body
+from rigbench.algorithms.types import Pose2D
+from rigbench.sim.conventions import T_world_cvcamera
+from rigbench.sim.people import person_of_body
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from algorithms.types import EncoderReading, OdometryReading, Pose2D
-from sim.conventions import wrap_angle
-from sim.robot_spec import RobotSpec
+from rigbench.algorithms.types import EncoderReading, OdometryReading, Pose2D
+from rigbench.sim.conventions import wrap_angle
+from rigbench.sim.robot_spec import RobotSpec
 
 
 @dataclass(frozen=True, slots=True)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from sim.cameras import CameraSpec, camera_from_hfov
+from rigbench.sim.cameras import CameraSpec, camera_from_hfov
 
 # Nominal mount height of the floor camera's view geometry is the robot's; the pitch sets the covered floor band.
 # Near preset (paper 004): floor 0.2 - 1.1 m ahead; far preset: 0.6 - 4.5 m.

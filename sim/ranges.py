@@ -17,10 +17,10 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.types import RangeScan
+from rigbench.algorithms.types import RangeScan
 
 if TYPE_CHECKING:
-    from sim.world import World
+    from rigbench.sim.world import World
 
 # Geom groups a ray can hit: the rendered ones (MuJoCo's default visible groups 0, 1, 2). Groups 3-5 hold
 # invisible helpers (mass-only geoms, sites' helpers) that a real beam would not meet either.

@@ -12,9 +12,9 @@ from typing import Literal
 
 from dm_control import mjcf
 
-from sim.assets import ROBOTS_DIR
-from sim.cameras import look_xyaxes
-from sim.conventions import fovy_deg_from_focal
+from rigbench.sim.assets import robot_path
+from rigbench.sim.cameras import look_xyaxes
+from rigbench.sim.conventions import fovy_deg_from_focal
 
 DepthModel = Literal["ideal", "noisy", "stereo"]
 UNIT_NAMES = ("front", "back", "left", "right", "down")
@@ -86,7 +86,7 @@ def build_rig_mjcf(config: RigConfig) -> mjcf.RootElement:
         pos, yaw_deg, pitch_deg = UNIT_POSES[unit]
         site = core.add("site", name=f"{unit}_mount", pos=list(pos), xyaxes=list(look_xyaxes(yaw_deg, pitch_deg)),
                         size=[0.002], group=5, rgba=[0, 0, 0, 0])
-        model = mjcf.from_path(str(ROBOTS_DIR / "guidance_unit.xml"))
+        model = mjcf.from_path(str(robot_path("guidance_unit")))
         model.model = unit
         half_baseline = config.baseline_m / 2.0
         for side, x in (("left", -half_baseline), ("right", half_baseline)):

@@ -12,19 +12,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from algorithms.types import CameraCalibration, Frame, Observation, RangeScan
-from sim import depth as depth_models
-from sim.cameras import CameraSpec
-from sim.conventions import intrinsics_from_fovy
-from sim.ground_truth import GeomClasses, Truth, camera_poses, free_body_poses
-from sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
-from sim.ranges import Laser, LaserParams, SonarParams, SonarRing, UltrasonicParams, UltrasonicRanges
-from sim.render import TiledRenderer, ViewRequest
-from sim.rig import RigConfig
-from sim.robot_spec import ROBOT_SPECS
-from sim.schedule import Rate
-from sim.seeding import rng_for
-from sim.world import World
+from rigbench.algorithms.types import CameraCalibration, Frame, Observation, RangeScan
+from rigbench.sim import depth as depth_models
+from rigbench.sim.cameras import CameraSpec
+from rigbench.sim.conventions import intrinsics_from_fovy
+from rigbench.sim.ground_truth import GeomClasses, Truth, camera_poses, free_body_poses
+from rigbench.sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
+from rigbench.sim.ranges import Laser, LaserParams, SonarParams, SonarRing, UltrasonicParams, UltrasonicRanges
+from rigbench.sim.render import TiledRenderer, ViewRequest
+from rigbench.sim.rig import RigConfig
+from rigbench.sim.robot_spec import ROBOT_SPECS
+from rigbench.sim.schedule import Rate
+from rigbench.sim.seeding import rng_for
+from rigbench.sim.world import World
 
 
 @dataclass(frozen=True, slots=True)

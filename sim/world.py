@@ -12,12 +12,12 @@ import numpy as np
 import numpy.typing as npt
 from dm_control import mjcf
 
-from algorithms.types import Pose2D
-from sim.assets import robot_path, scene_path
-from sim.cameras import CameraSpec
-from sim.conventions import quat_wxyz_to_yaw
-from sim.rig import RigConfig, build_rig_mjcf
-from sim.visual import apply_sensor_visuals, set_offscreen_size
+from rigbench.algorithms.types import Pose2D
+from rigbench.sim.assets import robot_path, scene_path
+from rigbench.sim.cameras import CameraSpec
+from rigbench.sim.conventions import quat_wxyz_to_yaw
+from rigbench.sim.rig import RigConfig, build_rig_mjcf
+from rigbench.sim.visual import apply_sensor_visuals, set_offscreen_size
 
 # Wheels rest on the floor with the base origin at ground level; a little clearance avoids an initial penetration impulse.
 SPAWN_CLEARANCE_M = 0.002

@@ -4,7 +4,7 @@ Policies follow `SelectionPolicy` (see `base`); scenarios build them by import p
 `algorithms.camera_selection:VelocityMapSelector`.
 """
 
-from algorithms.camera_selection.base import (
+from rigbench.algorithms.camera_selection.base import (
     PolicyLoadError,
     SegmentSelection,
     Selection,
@@ -12,11 +12,11 @@ from algorithms.camera_selection.base import (
     load_policy,
     resolve_factory,
 )
-from algorithms.camera_selection.baselines import KeepMain, MostFeatures, MostFeaturesParams
-from algorithms.camera_selection.feature_lifetime import FeatureLifetimeSelector
-from algorithms.camera_selection.feature_lifetime import Params as FeatureLifetimeParams
-from algorithms.camera_selection.velocity_map import Params as VelocityMapParams
-from algorithms.camera_selection.velocity_map import VelocityMapSelector
+from rigbench.algorithms.camera_selection.baselines import KeepMain, MostFeatures, MostFeaturesParams
+from rigbench.algorithms.camera_selection.feature_lifetime import FeatureLifetimeSelector
+from rigbench.algorithms.camera_selection.feature_lifetime import Params as FeatureLifetimeParams
+from rigbench.algorithms.camera_selection.velocity_map import Params as VelocityMapParams
+from rigbench.algorithms.camera_selection.velocity_map import VelocityMapSelector
 
 __all__ = [
     "FeatureLifetimeParams",

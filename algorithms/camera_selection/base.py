@@ -12,7 +12,7 @@ A scenario names a policy by an import path `package.module:callable` plus a map
 it as `factory(**params)` (see `load_policy`). The smallest useful policy, in a user's own module:
 
     # mypkg/policies.py
-    from algorithms.camera_selection import Selection
+    from rigbench.algorithms.camera_selection import Selection
 
     class PreferFront:
         def __init__(self, preferred: str = "front") -> None:
@@ -40,7 +40,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.types import Frame
+from rigbench.algorithms.types import Frame
 
 
 class PolicyLoadError(ValueError):
@@ -83,11 +83,17 @@ class SelectionPolicy(Protocol):
 PolicyFactory = Callable[..., SelectionPolicy]
 
 
+_OLD_ROOTS = frozenset({"algorithms"})
+
+
 def resolve_factory(path: str) -> PolicyFactory:
     """The callable named by `package.module:callable` (the attribute may be dotted: `module:Class.build`)."""
     module_name, sep, attr_path = path.partition(":")
     if not sep or not module_name or not attr_path:
         raise PolicyLoadError(f"policy path {path!r} must look like 'package.module:callable'")
+    if module_name.split(".")[0] in _OLD_ROOTS:
+        # Scenario files written before the package was one (`algorithms.camera_selection:KeepMain`) still load.
+        module_name = f"rigbench.{module_name}"
     try:
         target: Any = importlib.import_module(module_name)
     except ImportError as err:

@@ -16,8 +16,8 @@ from typing import Any
 
 import cv2
 
-from algorithms.camera_selection.base import Selection, check_cameras, check_reset, grey_of, stamp_of
-from algorithms.types import Frame
+from rigbench.algorithms.camera_selection.base import Selection, check_cameras, check_reset, grey_of, stamp_of
+from rigbench.algorithms.types import Frame
 
 
 class KeepMain:

@@ -42,7 +42,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.camera_selection.base import (
+from rigbench.algorithms.camera_selection.base import (
     Selection,
     SegmentSelection,
     check_cameras,
@@ -51,7 +51,7 @@ from algorithms.camera_selection.base import (
     read_only,
     stamp_of,
 )
-from algorithms.types import Frame
+from rigbench.algorithms.types import Frame
 
 Mode = Literal["tracking", "identification"]
 FlannIndex = Literal["kdtree", "kmeans"]

@@ -48,7 +48,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from algorithms.camera_selection.base import (
+from rigbench.algorithms.camera_selection.base import (
     Selection,
     check_cameras,
     check_reset,
@@ -56,7 +56,7 @@ from algorithms.camera_selection.base import (
     read_only,
     stamp_of,
 )
-from algorithms.types import Frame
+from rigbench.algorithms.types import Frame
 
 FlowMethod = Literal["lk", "farneback"]
 

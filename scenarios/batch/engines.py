@@ -21,9 +21,9 @@ from multiprocessing.connection import Connection, wait
 from pathlib import Path
 from typing import Any, Protocol
 
-from scenarios.atomic import write_json
-from scenarios.batch.plan import PlannedRun
-from scenarios.batch.task import METRICS_FILE, error_document, execute_run, prepare_worker
+from rigbench.scenarios.atomic import write_json
+from rigbench.scenarios.batch.plan import PlannedRun
+from rigbench.scenarios.batch.task import METRICS_FILE, error_document, execute_run, prepare_worker
 
 OnResult = Callable[[PlannedRun, dict[str, Any]], None]
 _STOP_GRACE_S = 2.0

@@ -14,13 +14,13 @@ from typing import Any
 
 from rich.console import Console
 
-from scenarios.batch.engines import Engine, LocalEngine, run_dir
-from scenarios.batch.junit import write_junit
-from scenarios.batch.plan import Plan, PlannedRun
-from scenarios.batch.progress import BatchProgress
-from scenarios.batch.table import write_summary, write_table
-from scenarios.batch.task import read_result
-from scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RUN_ERROR
+from rigbench.scenarios.batch.engines import Engine, LocalEngine, run_dir
+from rigbench.scenarios.batch.junit import write_junit
+from rigbench.scenarios.batch.plan import Plan, PlannedRun
+from rigbench.scenarios.batch.progress import BatchProgress
+from rigbench.scenarios.batch.table import write_summary, write_table
+from rigbench.scenarios.batch.task import read_result
+from rigbench.scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RUN_ERROR
 
 EXIT_INTERRUPTED = 130
 ENGINES = ("local", "ray")
@@ -53,7 +53,7 @@ def make_engine(engine: str, *, workers: int, timeout_s: float | None, address: 
             raise ValueError("--address is for --engine ray")
         return LocalEngine(workers=workers, timeout_s=timeout_s)
     if engine == "ray":
-        from scenarios.batch.ray_engine import RayEngine
+        from rigbench.scenarios.batch.ray_engine import RayEngine
 
         return RayEngine(workers=workers, timeout_s=timeout_s, address=address)
     raise ValueError(f"unknown engine {engine!r}; known: {', '.join(ENGINES)}")

@@ -11,8 +11,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from scenarios.atomic import write_bytes
-from scenarios.batch.plan import PlannedRun
+from rigbench.scenarios.atomic import write_bytes
+from rigbench.scenarios.batch.plan import PlannedRun
 
 
 def _criterion_line(c: dict[str, Any]) -> str:

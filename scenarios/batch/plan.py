@@ -18,7 +18,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from scenarios.atomic import write_json
+from rigbench.scenarios.atomic import write_json
 
 # scenarios.loader imports the simulator (and so mujoco): it is imported inside the functions that need it, so that
 # a spawned or Ray worker can unpickle a PlannedRun and set MUJOCO_GL before mujoco is first imported.
@@ -188,7 +188,7 @@ def _scenario_ref(ref: str, base_dir: Path | None) -> tuple[str, str]:
         except yaml.YAMLError:
             name = None
         return (name if isinstance(name, str) and name.strip() else path.stem), str(path)
-    from scenarios.loader import scenario_names
+    from rigbench.scenarios.loader import scenario_names
 
     if ref not in scenario_names():
         raise PlanError(f"{ref!r} is neither a suite ({', '.join(suite_names()) or 'none'}) nor a scenario "

@@ -20,10 +20,10 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from scenarios.atomic import write_bytes
-from scenarios.batch.engines import OnResult, record_error, run_dir
-from scenarios.batch.plan import PlannedRun
-from scenarios.batch.task import METRICS_FILE, execute_run, prepare_worker
+from rigbench.scenarios.atomic import write_bytes
+from rigbench.scenarios.batch.engines import OnResult, record_error, run_dir
+from rigbench.scenarios.batch.plan import PlannedRun
+from rigbench.scenarios.batch.task import METRICS_FILE, execute_run, prepare_worker
 
 OBJECT_STORE_BYTES = 200 * 1024**2  # the default is ~30 % of RAM; run folders are kilobytes to a few MB
 

@@ -13,9 +13,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from scenarios import __version__
-from scenarios.atomic import write_bytes, write_json
-from scenarios.batch.plan import Plan, PlannedRun
+from rigbench.scenarios import __version__
+from rigbench.scenarios.atomic import write_bytes, write_json
+from rigbench.scenarios.batch.plan import Plan, PlannedRun
 
 FIXED_COLUMNS = ("run_id", "scenario", "variant", "seed", "parameters", "status", "passed", "wall_s", "error")
 TIMING_COLUMNS = ("wall_s", "rtf")  # excluded from determinism comparisons and from baselines

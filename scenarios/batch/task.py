@@ -14,10 +14,10 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from scenarios import __version__
-from scenarios.atomic import write_json
-from scenarios.batch.plan import PlannedRun
-from scenarios.errors import ScenarioError
+from rigbench.scenarios import __version__
+from rigbench.scenarios.atomic import write_json
+from rigbench.scenarios.batch.plan import PlannedRun
+from rigbench.scenarios.errors import ScenarioError
 
 METRICS_FILE = "metrics.json"
 
@@ -33,8 +33,8 @@ def prepare_worker(render_threads: int | None = None) -> None:
     os.environ.setdefault("MUJOCO_GL", "egl")
     if render_threads is not None:
         os.environ.setdefault("LP_NUM_THREADS", str(max(1, render_threads)))
-    import scenarios.loader  # noqa: F401  - paid once per worker, not once per run
-    import scenarios.runner  # noqa: F401
+    import rigbench.scenarios.loader  # noqa: F401  - paid once per worker, not once per run
+    import rigbench.scenarios.runner  # noqa: F401
 
 
 def error_document(run: PlannedRun, error: str, tb: str | None, *, wall_s: float = 0.0) -> dict[str, Any]:
@@ -49,8 +49,8 @@ def execute_run(run: PlannedRun, run_dir: Path) -> dict[str, Any]:
 
     A scenario file that fails to load is an errored run (the ScenarioError text is its error), not a batch abort.
     """
-    from scenarios.loader import load
-    from scenarios.runner import run as run_scenario
+    from rigbench.scenarios.loader import load
+    from rigbench.scenarios.runner import run as run_scenario
 
     t0 = time.perf_counter()
     try:

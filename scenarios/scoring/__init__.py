@@ -10,13 +10,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from scenarios.scoring.drive import DRIVE_METRICS, DriveScorer
-from scenarios.scoring.switching import SEGMENT_METRICS, SWITCH_METRICS
+from rigbench.scenarios.scoring.drive import DRIVE_METRICS, DriveScorer
+from rigbench.scenarios.scoring.switching import SEGMENT_METRICS, SWITCH_METRICS
 
 if TYPE_CHECKING:
-    from scenarios.spec import ScenarioSpec
-    from sim.sensors import SensorSuite
-    from sim.world import World
+    from rigbench.scenarios.spec import ScenarioSpec
+    from rigbench.sim.sensors import SensorSuite
+    from rigbench.sim.world import World
 
 # Metric names per scorer (the loader checks criteria against them).
 SCORER_METRICS: dict[str, frozenset[str]] = {
@@ -32,11 +32,11 @@ def make_scorer(spec: "ScenarioSpec", world: "World", suite: "SensorSuite", out_
     if spec.scorer == "drive":
         return DriveScorer()
     if spec.scorer == "camera_switch":
-        from scenarios.scoring.camera_switch import CameraSwitchScorer
+        from rigbench.scenarios.scoring.camera_switch import CameraSwitchScorer
 
         return CameraSwitchScorer(spec, world, suite, out_dir)
     if spec.scorer == "camera_select":
-        from scenarios.scoring.camera_select import CameraSelectScorer
+        from rigbench.scenarios.scoring.camera_select import CameraSelectScorer
 
         return CameraSelectScorer(spec, world, suite, out_dir)
     raise ValueError(f"unknown scorer {spec.scorer!r}")

@@ -15,16 +15,16 @@ from pathlib import Path
 
 import numpy as np
 
-from algorithms.camera_selection import SegmentSelection, Selection
-from algorithms.types import Observation
-from scenarios.atomic import write_bytes
-from scenarios.oracle import SegmentOracle, identification_score, object_image_speed_px, tracking_score
-from scenarios.scoring.switching import segment_agreement
-from scenarios.selection import segment_s, selection_cameras, selection_rate_hz
-from scenarios.spec import ScenarioSpec
-from sim.ground_truth import Truth
-from sim.sensors import SensorSuite
-from sim.world import World
+from rigbench.algorithms.camera_selection import SegmentSelection, Selection
+from rigbench.algorithms.types import Observation
+from rigbench.scenarios.atomic import write_bytes
+from rigbench.scenarios.oracle import SegmentOracle, identification_score, object_image_speed_px, tracking_score
+from rigbench.scenarios.scoring.switching import segment_agreement
+from rigbench.scenarios.selection import segment_s, selection_cameras, selection_rate_hz
+from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.sim.ground_truth import Truth
+from rigbench.sim.sensors import SensorSuite
+from rigbench.sim.world import World
 
 
 def _geoms_of(world: World, name: str) -> np.ndarray:
@@ -144,7 +144,7 @@ class CameraSelectScorer:
         return {k: float(v) for k, v in metrics.items()}
 
     def _write_outputs(self, method: list[SegmentSelection], oracle_tracking, oracle_ident) -> None:
-        from scenarios import plots
+        from rigbench.scenarios import plots
 
         buf = io.StringIO()
         writer = csv.writer(buf)

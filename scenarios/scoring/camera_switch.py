@@ -15,16 +15,16 @@ from pathlib import Path
 
 import numpy as np
 
-from algorithms.camera_selection import Selection
-from algorithms.types import Observation
-from scenarios.atomic import write_bytes
-from scenarios.oracle import LocalisationParams, WindowedOracle, localisation_score
-from scenarios.scoring.switching import SwitchTimeline, switch_metrics
-from scenarios.selection import resolve_camera, selection_cameras, selection_rate_hz, window_s
-from scenarios.spec import ScenarioSpec
-from sim.ground_truth import Truth
-from sim.sensors import SensorSuite
-from sim.world import World
+from rigbench.algorithms.camera_selection import Selection
+from rigbench.algorithms.types import Observation
+from rigbench.scenarios.atomic import write_bytes
+from rigbench.scenarios.oracle import LocalisationParams, WindowedOracle, localisation_score
+from rigbench.scenarios.scoring.switching import SwitchTimeline, switch_metrics
+from rigbench.scenarios.selection import resolve_camera, selection_cameras, selection_rate_hz, window_s
+from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.sim.ground_truth import Truth
+from rigbench.sim.sensors import SensorSuite
+from rigbench.sim.world import World
 
 class CameraSwitchScorer:
     def __init__(self, spec: ScenarioSpec, world: World, suite: SensorSuite, out_dir: Path | None) -> None:
@@ -110,7 +110,7 @@ class CameraSwitchScorer:
         return metrics
 
     def _write_outputs(self, timeline: SwitchTimeline) -> None:
-        from scenarios import plots
+        from rigbench.scenarios import plots
 
         buf = io.StringIO()
         writer = csv.writer(buf)

@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from algorithms.types import Observation
-from scenarios.scoring.trajectory import ate_translation_rmse_m, path_length_m
-from sim.conventions import wrap_angle
-from sim.ground_truth import Truth
+from rigbench.algorithms.types import Observation
+from rigbench.scenarios.scoring.trajectory import ate_translation_rmse_m, path_length_m
+from rigbench.sim.conventions import wrap_angle
+from rigbench.sim.ground_truth import Truth
 
 DRIVE_METRICS = frozenset({
     "odom_endpoint_drift_m", "odom_ate_m", "odom_ate_aligned_m", "odom_heading_drift_deg", "odom_drift_percent",

@@ -15,9 +15,9 @@ Parts are mocap bodies named `person.<name>.<part>` (see figure.py for why not '
 geoms to people for segmentation ground truth, `People.state` gives position, heading and activity.
 """
 
-from sim.people.figure import COVER_ZNEAR, PARTS, Figure, attach_people, body_name, person_of_body
-from sim.people.runtime import RUN_SPEED_M_S, People, PersonState
-from sim.people.script import (Action, CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick, Place, RaiseHand,
+from rigbench.sim.people.figure import COVER_ZNEAR, PARTS, Figure, attach_people, body_name, person_of_body
+from rigbench.sim.people.runtime import RUN_SPEED_M_S, People, PersonState
+from rigbench.sim.people.script import (Action, CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick, Place, RaiseHand,
                                Stand, Turn, WaitUntil, Walk)
 
 __all__ = [

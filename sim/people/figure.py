@@ -22,8 +22,8 @@ from dataclasses import dataclass
 
 from dm_control import mjcf
 
-from sim.people import quat as Q
-from sim.people.script import CoverLens, PeopleError, PersonConfig
+from rigbench.sim.people import quat as Q
+from rigbench.sim.people.script import CoverLens, PeopleError, PersonConfig
 
 PREFIX = "person"
 SEP = "."

@@ -19,10 +19,10 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
-from sim.people import quat as Q
-from sim.people.figure import (HAND, PARTS, RIGHT_ARM, Figure, body_name, person_of_body, pose_parts,
+from rigbench.sim.people import quat as Q
+from rigbench.sim.people.figure import (HAND, PARTS, RIGHT_ARM, Figure, body_name, person_of_body, pose_parts,
                                reach_lean_rad)
-from sim.people.script import (CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick, Place, RaiseHand, Stand,
+from rigbench.sim.people.script import (CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick, Place, RaiseHand, Stand,
                                Turn, WaitUntil, Walk)
 
 RUN_SPEED_M_S = 2.0  # from this speed a Walk is a run: longer steps, larger arm swing

@@ -6,8 +6,8 @@ import cv2
 import numpy as np
 import pytest
 
-from algorithms.camera_selection import feature_lifetime as fl
-from algorithms.types import CameraIntrinsics, Frame
+from rigbench.algorithms.camera_selection import feature_lifetime as fl
+from rigbench.algorithms.types import CameraIntrinsics, Frame
 
 H, W = 240, 320
 INTRINSICS = CameraIntrinsics(W, H, 247.0, 247.0, W / 2, H / 2)

@@ -8,7 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
-from algorithms.camera_selection import (
+from rigbench.algorithms.camera_selection import (
     FeatureLifetimeSelector,
     KeepMain,
     MostFeatures,
@@ -19,7 +19,7 @@ from algorithms.camera_selection import (
     VelocityMapSelector,
     load_policy,
 )
-from algorithms.types import CameraIntrinsics, Frame
+from rigbench.algorithms.types import CameraIntrinsics, Frame
 
 H, W = 240, 320
 INTRINSICS = CameraIntrinsics(W, H, 247.0, 247.0, W / 2, H / 2)
@@ -51,10 +51,10 @@ class PreferFront:
 
 
 POLICIES = {
-    "algorithms.camera_selection:VelocityMapSelector": {"window_s": 0.3},
-    "algorithms.camera_selection:FeatureLifetimeSelector": {"segment_s": 0.3},
-    "algorithms.camera_selection:KeepMain": {},
-    "algorithms.camera_selection:MostFeatures": {"min_features": 50},
+    "rigbench.algorithms.camera_selection:VelocityMapSelector": {"window_s": 0.3},
+    "rigbench.algorithms.camera_selection:FeatureLifetimeSelector": {"segment_s": 0.3},
+    "rigbench.algorithms.camera_selection:KeepMain": {},
+    "rigbench.algorithms.camera_selection:MostFeatures": {"min_features": 50},
     f"{__name__}:PreferFront": {"preferred": "b"},
 }
 
@@ -88,12 +88,12 @@ def test_selection_is_frozen():
 @pytest.mark.parametrize(
     ("path", "params", "match"),
     [
-        ("algorithms.camera_selection.VelocityMapSelector", {}, "package.module:callable"),
-        ("algorithms.no_such_module:X", {}, "cannot import"),
-        ("algorithms.camera_selection:NoSuchPolicy", {}, "no attribute"),
-        ("algorithms.camera_selection:__all__", {}, "not a callable"),
-        ("algorithms.camera_selection:VelocityMapSelector", {"no_such_param": 1}, "rejected params"),
-        ("algorithms.camera_selection.base:stamp_of", {}, "rejected params"),
+        ("rigbench.algorithms.camera_selection.VelocityMapSelector", {}, "package.module:callable"),
+        ("rigbench.algorithms.no_such_module:X", {}, "cannot import"),
+        ("rigbench.algorithms.camera_selection:NoSuchPolicy", {}, "no attribute"),
+        ("rigbench.algorithms.camera_selection:__all__", {}, "not a callable"),
+        ("rigbench.algorithms.camera_selection:VelocityMapSelector", {"no_such_param": 1}, "rejected params"),
+        ("rigbench.algorithms.camera_selection.base:stamp_of", {}, "rejected params"),
         (f"{__name__}:texture", {"seed": 0}, "without reset"),
     ],
 )

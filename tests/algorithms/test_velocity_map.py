@@ -8,8 +8,8 @@ import cv2
 import numpy as np
 import pytest
 
-from algorithms.camera_selection import velocity_map as vm
-from algorithms.types import CameraIntrinsics, Frame
+from rigbench.algorithms.camera_selection import velocity_map as vm
+from rigbench.algorithms.types import CameraIntrinsics, Frame
 
 H, W = 240, 320
 INTRINSICS = CameraIntrinsics(W, H, 247.0, 247.0, W / 2, H / 2)

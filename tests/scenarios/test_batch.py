@@ -17,9 +17,9 @@ import pyarrow.parquet as pq
 import pytest
 from scipy import stats
 
-from scenarios.batch import TIMING_COLUMNS, PlanError, expand, metric_stats, parse_seeds, run_batch
-from scenarios.batch.plan import run_id, variant_slug
-from scenarios.loader import scenario_names
+from rigbench.scenarios.batch import TIMING_COLUMNS, PlanError, expand, metric_stats, parse_seeds, run_batch
+from rigbench.scenarios.batch.plan import run_id, variant_slug
+from rigbench.scenarios.loader import scenario_names
 
 TINY = """\
 name: {name}
@@ -99,7 +99,7 @@ def test_suite_expansion_seeds_and_overrides(tmp_path: Path) -> None:
 
 
 def test_project_suites_expand_and_every_run_loads() -> None:
-    from scenarios.loader import load
+    from rigbench.scenarios.loader import load
 
     assert not any(n.endswith(".suite") for n in scenario_names())  # suites are not scenarios
     smoke, full = expand(["smoke"]), expand(["full"])
@@ -178,7 +178,7 @@ def test_broken_runs_are_recorded_and_the_others_finish(tmp_path: Path) -> None:
     write_scenario(tmp_path, "hangs.yaml", "t/hangs", duration_s=600)  # would take minutes: killed at the timeout
     files = [str(tmp_path / f) for f in ("good.yaml", "bad.yaml", "noscene.yaml", "raises.yaml", "hangs.yaml")]
     out = tmp_path / "out"
-    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "batch", *files, "--workers", "2",
+    proc = subprocess.run([sys.executable, "-m", "rigbench", "batch", *files, "--workers", "2",
                            "--timeout", "8", "--out", str(out)], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 3, proc.stdout + proc.stderr
     docs = {p.parent.parent.name: json.loads(p.read_text()) for p in (out / "runs").rglob("metrics.json")}
@@ -222,7 +222,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_what_finished(tmp_path: Path) -> Non
     write_scenario(tmp_path, "short.yaml", "a/short", duration_s=0.4)
     write_scenario(tmp_path, "long.yaml", "z/long", duration_s=600)
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "scenarios.cli", "batch", str(tmp_path / "short.yaml"),
+    proc = subprocess.Popen([sys.executable, "-m", "rigbench", "batch", str(tmp_path / "short.yaml"),
                              str(tmp_path / "long.yaml"), "--seeds", "0-1", "--workers", "2", "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True,
                             # A shell running this suite in the background hands its children SIGINT ignored, and

@@ -9,8 +9,8 @@ import pytest
 
 pytest.importorskip("ray", reason="Ray is an optional extra of rigbench: pip install 'rigbench[ray]' (make setup does)")
 
-from scenarios.batch import TIMING_COLUMNS, expand, run_batch  # noqa: E402
-from scenarios.batch.ray_engine import RayEngine  # noqa: E402
+from rigbench.scenarios.batch import TIMING_COLUMNS, expand, run_batch  # noqa: E402
+from rigbench.scenarios.batch.ray_engine import RayEngine  # noqa: E402
 from tests.scenarios.test_batch import write_scenario  # noqa: E402  - the same tiny scenarios as the local tests
 
 LOOPBACK = {"127.0.0.1", "::1", "::ffff:127.0.0.1"}

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import pytest
 
-from scenarios.loader import load
-from scenarios.runner import run
+from rigbench.scenarios.loader import load
+from rigbench.scenarios.runner import run
 
 SMALL = ["rig.width_px=160", "rig.height_px=120", "rig.focal_px=123.5", "duration_s=10"]
 METHODS = {

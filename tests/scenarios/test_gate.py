@@ -22,9 +22,9 @@ import typer
 from scipy import stats
 from typer.testing import CliRunner
 
-from scenarios import __version__
-from scenarios.cli_gate import register
-from scenarios.gate import ABS_FLOOR, REL_FLOOR, check, load_baseline, load_summary, make_baseline, tolerance_for
+from rigbench.scenarios import __version__
+from rigbench.scenarios.cli_gate import register
+from rigbench.scenarios.gate import ABS_FLOOR, REL_FLOOR, check, load_baseline, load_summary, make_baseline, tolerance_for
 
 FIXED_COLUMNS = ["run_id", "scenario", "variant", "seed", "parameters", "status", "passed", "wall_s", "error"]
 
@@ -351,8 +351,8 @@ TINY = ["duration_s=1", "rig.width_px=64", "rig.height_px=48", "rig.focal_px=49.
 @pytest.fixture(scope="module")
 def real_batch(tmp_path_factory) -> Path:
     """Two seeds of a 1 s, 64x48 office_loop through the real runner, assembled into a batch."""
-    from scenarios.loader import load
-    from scenarios.runner import run
+    from rigbench.scenarios.loader import load
+    from rigbench.scenarios.runner import run
 
     spec = load("drive/office_loop", TINY)
     batch_dir = tmp_path_factory.mktemp("real") / "batch"

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from scenarios.errors import ScenarioError
-from scenarios.loader import SUITES_DIR, load, scenario_names
+from rigbench.scenarios.errors import ScenarioError
+from rigbench.scenarios.loader import SUITES_DIR, load, scenario_names
 
 BASE = yaml.safe_load((SUITES_DIR / "drive" / "office_loop.yaml").read_text())
 
@@ -76,7 +76,7 @@ def test_cli_exits_2_and_writes_nothing(tmp_path: Path) -> None:
     path = _write(tmp_path, _mutate(rig__colour=True))
     out = tmp_path / "out"
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
-    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "run", str(path), "--out", str(out)],
+    proc = subprocess.run([sys.executable, "-m", "rigbench", "run", str(path), "--out", str(out)],
                           capture_output=True, text=True, env=env)
     assert proc.returncode == 2, proc.stderr
     assert "rig.colour" in proc.stderr and str(path) in proc.stderr

@@ -8,7 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
-from scenarios.oracle import (
+from rigbench.scenarios.oracle import (
     LocalisationParams,
     SegmentOracle,
     WindowedOracle,

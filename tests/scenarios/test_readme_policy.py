@@ -6,8 +6,8 @@ import re
 import sys
 from pathlib import Path
 
-from scenarios.loader import load
-from scenarios.runner import run
+from rigbench.scenarios.loader import load
+from rigbench.scenarios.runner import run
 
 README = Path(__file__).resolve().parents[2] / "README.md"
 # At the rig's own 320 x 240: the ORB corner counts the example thresholds are those of the full-size images.

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from scenarios.report import load_runs, read_timeline, timeline_plot, write_report
+from rigbench.scenarios.report import load_runs, read_timeline, timeline_plot, write_report
 from tests.scenarios.test_gate import TINY, drive_docs, invoke, run_doc, write_batch
 
 CAMERAS = ("front", "back", "left")
@@ -140,8 +140,8 @@ def test_two_reports_of_a_batch_are_identical_and_twenty_runs_are_fast(tmp_path:
 
 
 def test_the_command_writes_the_page_of_a_real_runner_batch(tmp_path: Path) -> None:
-    from scenarios.loader import load
-    from scenarios.runner import run
+    from rigbench.scenarios.loader import load
+    from rigbench.scenarios.runner import run
 
     batch_dir = tmp_path / "batch"
     run_dir = batch_dir / "runs" / "drive__office_loop" / "seed_0"

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from scenarios.loader import load
-from scenarios.runner import run
+from rigbench.scenarios.loader import load
+from rigbench.scenarios.runner import run
 
 SHORT = ["duration_s=3", "rig.width_px=80", "rig.height_px=60", "rig.focal_px=61.75",
          "cameras=[{name: floor, preset: floor_camera}]"]
@@ -58,7 +58,7 @@ def test_odometry_with_noise_off_tracks_truth(tmp_path: Path) -> None:
 
 
 def test_a_failing_run_is_recorded_not_raised(short_spec, tmp_path: Path, monkeypatch) -> None:
-    import scenarios.runner as runner
+    import rigbench.scenarios.runner as runner
 
     def explode(*args, **kwargs):
         raise RuntimeError("renderer fell over")

@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from scenarios.errors import ScenarioError
-from scenarios.loader import SUITES_DIR, load
-from scenarios.selection import resolve_camera, selection_cameras
+from rigbench.scenarios.errors import ScenarioError
+from rigbench.scenarios.loader import SUITES_DIR, load
+from rigbench.scenarios.selection import resolve_camera, selection_cameras
 
 STATIC = yaml.safe_load((SUITES_DIR / "camera_switch" / "static_block.yaml").read_text())
 HRC = yaml.safe_load((SUITES_DIR / "camera_select" / "hrc_testbed.yaml").read_text())
@@ -67,7 +67,7 @@ def test_cli_refuses_a_main_camera_the_rig_lacks_with_exit_2(tmp_path: Path) -> 
     path = _write(tmp_path, _with(STATIC, selection__main_camera="top"))
     out = tmp_path / "out"
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
-    proc = subprocess.run([sys.executable, "-m", "scenarios.cli", "run", str(path), "--out", str(out)],
+    proc = subprocess.run([sys.executable, "-m", "rigbench", "run", str(path), "--out", str(out)],
                           capture_output=True, text=True, env=env)
     assert proc.returncode == 2, proc.stderr
     assert "selection.main_camera" in proc.stderr and not out.exists()
@@ -82,8 +82,10 @@ def test_rig_units_name_their_left_cameras() -> None:
 
 
 def test_a_user_policy_is_named_by_import_path(tmp_path: Path) -> None:
-    spec = load("camera_switch/static_block", ["selection.method=algorithms.camera_selection:KeepMain"])
-    assert spec.selection.import_path == "algorithms.camera_selection:KeepMain"
+    spec = load("camera_switch/static_block", ["selection.method=rigbench.algorithms.camera_selection:KeepMain"])
+    assert spec.selection.import_path == "rigbench.algorithms.camera_selection:KeepMain"
+    # A file written before the package was `rigbench` names the method by its old path and still loads.
+    load("camera_switch/static_block", ["selection.method=algorithms.camera_selection:KeepMain"])
     assert load("camera_switch/static_block").selection.import_path.endswith(":VelocityMapSelector")
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scenarios.scoring.switching import SWITCH_METRICS, SwitchTimeline, segment_agreement, switch_metrics
+from rigbench.scenarios.scoring.switching import SWITCH_METRICS, SwitchTimeline, segment_agreement, switch_metrics
 
 CAMERAS = ("front", "right", "back", "left")
 RATE_HZ = 10.0

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from sim.cameras import look_xyaxes
-from sim.conventions import (T_world_cvcamera, focal_from_fovy, fovy_deg_from_focal, intrinsics_from_fovy,
+from rigbench.sim.cameras import look_xyaxes
+from rigbench.sim.conventions import (T_world_cvcamera, focal_from_fovy, fovy_deg_from_focal, intrinsics_from_fovy,
                              project_point, quat_wxyz_to_yaw, vfov_from_hfov_deg, wrap_angle, yaw_to_quat_wxyz)
 
 

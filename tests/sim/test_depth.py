@@ -9,8 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim.conventions import fovy_deg_from_focal, intrinsics_from_fovy
-from sim.depth import (
+from rigbench.sim.conventions import fovy_deg_from_focal, intrinsics_from_fovy
+from rigbench.sim.depth import (
     StereoParams,
     XtionParams,
     grey_image_noise,
@@ -20,7 +20,7 @@ from sim.depth import (
     stereo_depth,
     xtion_depth,
 )
-from sim.render import RenderBackendError, TiledRenderer, ViewRequest
+from rigbench.sim.render import RenderBackendError, TiledRenderer, ViewRequest
 
 STEREO = StereoParams()
 

@@ -9,13 +9,13 @@ import mujoco
 import numpy as np
 import pytest
 
-import sim.world
-from sim import presets
-from sim.conventions import vfov_from_hfov_deg
-from sim.drive import (DriveController, PtzController, WaypointFollower, ptz_set_servos, ptz_set_zoom,
+import rigbench.sim.world as sim_world
+from rigbench.sim import presets
+from rigbench.sim.conventions import vfov_from_hfov_deg
+from rigbench.sim.drive import (DriveController, PtzController, WaypointFollower, ptz_set_servos, ptz_set_zoom,
                        wheel_speeds)
-from sim.robot_spec import PIONEER_3DX, ROBOT_SPECS
-from sim.world import World, WorldConfig
+from rigbench.sim.robot_spec import PIONEER_3DX, ROBOT_SPECS
+from rigbench.sim.world import World, WorldConfig
 
 FLAT = Path(__file__).parent / "assets" / "flat.xml"
 CONTROL_EVERY = 10  # 50 Hz control at the 2 ms step, as the runner does
@@ -23,7 +23,7 @@ CONTROL_EVERY = 10  # 50 Hz control at the 2 ms step, as the runner does
 
 def build_world(robot: str, *, spawn=(0.0, 0.0, 0.0), cameras=()) -> World:
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(sim.world, "scene_path", lambda name: FLAT)
+        mp.setattr(sim_world, "scene_path", lambda name: FLAT)
         world = World.build(WorldConfig(scene="flat", robot=robot, rig=None, spawn=spawn, cameras=cameras))
     world.step(100)  # settle onto the floor
     return world

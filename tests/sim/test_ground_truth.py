@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import sim.world as world_mod
-from sim.ground_truth import GeomClasses, camera_poses, occupancy_grid
-from sim.rig import RigConfig
-from sim.world import World, WorldConfig
+import rigbench.sim.world as world_mod
+from rigbench.sim.ground_truth import GeomClasses, camera_poses, occupancy_grid
+from rigbench.sim.rig import RigConfig
+from rigbench.sim.world import World, WorldConfig
 
 FLAT = Path(__file__).parent / "assets" / "flat.xml"
 

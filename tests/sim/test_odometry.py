@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import sim.world
-from algorithms.types import EncoderReading, Pose2D
-from sim.drive import DriveController
-from sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
-from sim.robot_spec import PIONEER_3DX, ROBOT_SPECS
-from sim.world import World, WorldConfig
+import rigbench.sim.world as sim_world
+from rigbench.algorithms.types import EncoderReading, Pose2D
+from rigbench.sim.drive import DriveController
+from rigbench.sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
+from rigbench.sim.robot_spec import PIONEER_3DX, ROBOT_SPECS
+from rigbench.sim.world import World, WorldConfig
 
 FLAT = Path(__file__).parent / "assets" / "flat.xml"
 CONTROL_EVERY = 10  # 50 Hz control and encoder sampling at the 2 ms step, as the runner does
@@ -21,7 +21,7 @@ CONTROL_EVERY = 10  # 50 Hz control and encoder sampling at the 2 ms step, as th
 
 def build_world(robot: str) -> World:
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(sim.world, "scene_path", lambda name: FLAT)
+        mp.setattr(sim_world, "scene_path", lambda name: FLAT)
         world = World.build(WorldConfig(scene="flat", robot=robot, rig=None, spawn=(0.3, -0.2, 30.0)))
     world.step(100)  # settle onto the floor
     return world

@@ -6,11 +6,11 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from scenarios.loader import load
-from scenarios.build import sensor_config, waypoints_xy, world_config
-from scenarios.motion import Motion
-from sim.sensors import SensorSuite
-from sim.world import World
+from rigbench.scenarios.loader import load
+from rigbench.scenarios.build import sensor_config, waypoints_xy, world_config
+from rigbench.scenarios.motion import Motion
+from rigbench.sim.sensors import SensorSuite
+from rigbench.sim.world import World
 
 MIN_FEATURES = 100  # per 320 x 240 frame
 

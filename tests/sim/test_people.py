@@ -10,13 +10,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim.ground_truth import GeomClasses
-from sim.people import (CoverLens, Fall, Loiter, People, PeopleError, PersonConfig, Pick, Place, RaiseHand, Stand,
+from rigbench.sim.ground_truth import GeomClasses
+from rigbench.sim.people import (CoverLens, Fall, Loiter, People, PeopleError, PersonConfig, Pick, Place, RaiseHand, Stand,
                         Turn, WaitUntil, Walk, attach_people, body_name)
-from sim.cameras import CameraSpec
-from sim.conventions import T_world_cvcamera
-from sim.rig import RigConfig
-from sim.world import World, WorldConfig
+from rigbench.sim.cameras import CameraSpec
+from rigbench.sim.conventions import T_world_cvcamera
+from rigbench.sim.rig import RigConfig
+from rigbench.sim.world import World, WorldConfig
 
 FRONT = "patrolbot/rig/front/left"
 OTHER_UNITS = ("patrolbot/rig/back/left", "patrolbot/rig/left/left", "patrolbot/rig/right/left")

@@ -11,13 +11,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import sim.world
-from sim import presets
-from sim.ranges import (Laser, LaserParams, RangeSensorError, SonarParams, SonarRing, UltrasonicParams,
+import rigbench.sim.world as sim_world
+from rigbench.sim import presets
+from rigbench.sim.ranges import (Laser, LaserParams, RangeSensorError, SonarParams, SonarRing, UltrasonicParams,
                         UltrasonicRanges)
-from sim.rig import RigConfig
-from sim.robot_spec import ROBOT_SPECS
-from sim.world import World, WorldConfig
+from rigbench.sim.rig import RigConfig
+from rigbench.sim.robot_spec import ROBOT_SPECS
+from rigbench.sim.world import World, WorldConfig
 
 FLAT = Path(__file__).parent / "assets" / "flat.xml"
 WALL_X_M = 2.95
@@ -26,7 +26,7 @@ ROBOTS = sorted(ROBOT_SPECS)
 
 def build_world(robot: str | None, *, yaw_deg: float = 0.0, rig: RigConfig | None = None, cameras=()) -> World:
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(sim.world, "scene_path", lambda name: FLAT)
+        mp.setattr(sim_world, "scene_path", lambda name: FLAT)
         world = World.build(WorldConfig(scene="flat", robot=robot, rig=rig, spawn=(0.0, 0.0, yaw_deg),
                                         cameras=cameras))
     if robot is not None:

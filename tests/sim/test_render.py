@@ -6,9 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import render
-from sim.conventions import T_world_cvcamera, intrinsics_from_fovy, project_point
-from sim.render import NaiveRenderer, RenderBackendError, TiledRenderer, ViewRequest
+from rigbench.sim import render
+from rigbench.sim.conventions import T_world_cvcamera, intrinsics_from_fovy, project_point
+from rigbench.sim.render import NaiveRenderer, RenderBackendError, TiledRenderer, ViewRequest
 
 # The sensor visual settings of sim.visual.apply_sensor_visuals, written out in XML.
 SENSOR_VISUAL = """
@@ -227,7 +227,7 @@ def test_packing_is_tight_for_the_guidance_rig() -> None:
 def test_apply_sensor_visuals_sets_section_9_options() -> None:
     from dm_control import mjcf
 
-    from sim.visual import apply_sensor_visuals, set_offscreen_size
+    from rigbench.sim.visual import apply_sensor_visuals, set_offscreen_size
 
     root = mjcf.from_xml_string(
         """<mujoco><asset>

@@ -9,10 +9,10 @@ import mujoco
 import numpy as np
 import pytest
 
-import sim.world
-from sim.rig import RigConfig
-from sim.robot_spec import ROBOT_SPECS, RobotSpec
-from sim.world import World, WorldConfig
+import rigbench.sim.world as sim_world
+from rigbench.sim.rig import RigConfig
+from rigbench.sim.robot_spec import ROBOT_SPECS, RobotSpec
+from rigbench.sim.world import World, WorldConfig
 
 FLAT = Path(__file__).parent / "assets" / "flat.xml"
 ROBOTS = sorted(ROBOT_SPECS)
@@ -21,7 +21,7 @@ ROBOTS = sorted(ROBOT_SPECS)
 def build_world(robot: str, *, rig: RigConfig | None = None,
                 spawn: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> World:
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(sim.world, "scene_path", lambda name: FLAT)
+        mp.setattr(sim_world, "scene_path", lambda name: FLAT)
         return World.build(WorldConfig(scene="flat", robot=robot, rig=rig, spawn=spawn))
 
 

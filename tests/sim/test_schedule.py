@@ -2,7 +2,7 @@ from __future__ import annotations
 
 import pytest
 
-from sim.schedule import Rate
+from rigbench.sim.schedule import Rate
 
 
 @pytest.mark.parametrize("rate_hz", [18.0, 20.0, 30.0, 50.0, 7.0])

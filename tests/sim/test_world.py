@@ -6,10 +6,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim import presets
-from sim.assets import known_scenes, scene_path
-from sim.rig import RigConfig, RigConfigError
-from sim.world import World, WorldBuildError, WorldConfig
+from rigbench.sim import presets
+from rigbench.sim.assets import known_scenes, scene_path
+from rigbench.sim.rig import RigConfig, RigConfigError
+from rigbench.sim.world import World, WorldBuildError, WorldConfig
 
 SCENES = known_scenes()
 

@@ -1,0 +1,1 @@
+"""The MJCF robots, installed as package data of `rigbench.robots` (no code)."""

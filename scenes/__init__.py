@@ -1,0 +1,1 @@
+"""The MJCF scenes and their generated textures, installed as package data of `rigbench.scenes` (no code)."""
