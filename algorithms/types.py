@@ -134,3 +134,34 @@ class Observation:
     frames: dict[str, Frame] = field(default_factory=dict)  # camera name -> frame
     odometry: OdometryReading | None = None
     ranges: dict[str, RangeScan] = field(default_factory=dict)  # device name -> scan
+
+
+# -- commands: what a method asks of the robot for the next control tick (the closed loop) ---------------------------
+@dataclass(frozen=True, slots=True)
+class WheelCommand:
+    """A base velocity set-point; the drive applies it within the robot's speed and acceleration limits."""
+
+    v_m_s: float
+    omega_rad_s: float
+
+
+@dataclass(frozen=True, slots=True)
+class PtzCommand:
+    """A pan / tilt / zoom set-point for one PTZ camera; the head slews to it at its servo speed limits.
+
+    Angles in the head's frame (pan about its up axis, positive left; tilt positive up), radians. `hfov_deg` is the
+    horizontal field of view to zoom to (None keeps the current zoom).
+    """
+
+    pan_rad: float
+    tilt_rad: float
+    hfov_deg: float | None = None
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Commands:
+    """Set-points for the next control tick. `Commands()` commands nothing: scripted motion drives the robot and the
+    PTZ heads hold where they are."""
+
+    wheels: WheelCommand | None = None
+    ptz: dict[str, PtzCommand] = field(default_factory=dict)  # PTZ camera name -> set-point

@@ -1,4 +1,4 @@
-<!-- One DJI-Guidance-like stereo + ultrasonic unit (SPECS.md): a 170 x 20 x 16.5 mm, 43 g body carrying two grey cameras
+<!-- One DJI-Guidance-like stereo + ultrasonic unit (DJI spec): a 170 x 20 x 16.5 mm, 43 g body carrying two grey cameras
      0.150 m apart. The unit frame is the MuJoCo camera frame: x = image right (along the baseline, left camera at -x),
      y = image up, and the cameras look down -z. sim/rig.py sets the cameras' fovy from the focal length and the baseline
      from the rig configuration, and attaches one copy per unit under the unit's name. -->

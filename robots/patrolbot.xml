@@ -1,4 +1,5 @@
-<!-- MobileRobots PatrolBot (paper 000), SPECS.md "Robots". Written for rigbench; no public MJCF of this robot exists.
+<!-- MobileRobots PatrolBot (paper 000); numbers as sim/robot_spec.py (ARIA patrolbot-sh.p). Written for rigbench;
+     no public MJCF of this robot exists.
      Many PatrolBot numbers are not published; those marked est. are estimates kept equal to sim/robot_spec.py.
 
      Frame: the base origin is on the ground below the midpoint of the wheel axle (the rotation centre), x forward,
@@ -60,11 +61,12 @@
       <site name="floor_cam_mount" pos="0.255 0 0.30" size="0.005" group="5" rgba="0 0 0 0"/>
       <!-- Off the centre line so the head stays out of the rig's front and left camera views. -->
       <site name="ptz_mount" pos="0.17 0.15 0.38" size="0.005" group="5" rgba="0 0 0 0"/>
-      <!-- SICK LMS200 at x = 37 mm (SPECS), mounted upside down inside the front of the body (height est.): the site's
-           z points down. sim/ranges.py reports the scan counter-clockwise from the right all the same, as ARIA does
-           for a flipped laser. -->
+      <!-- SICK LMS200 at x = 37 mm (ARIA patrolbot-sh.p), mounted upside down inside the front of the body (height
+           est.): the site's z points down. sim/ranges.py reports the scan counter-clockwise from the right all the
+           same, as ARIA does for a flipped laser. -->
       <site name="laser" pos="0.037 0 0.22" euler="180 0 0" size="0.01" group="5" rgba="0 0 0 0"/>
-      <!-- Sonar ring (x, y, heading) from SPECS; height est. Each site's +x is the beam axis. -->
+      <!-- Sonar ring (x, y, heading) from ARIA patrolbot-sh.p, as sim/robot_spec.py; height est. Each site's +x is
+           the beam axis. -->
       <site name="sonar_00" pos="0.083 0.229 0.25" euler="0 0 90" size="0.01" group="5" rgba="0 0 0 0"/>
       <site name="sonar_01" pos="0.169 0.202 0.25" euler="0 0 55" size="0.01" group="5" rgba="0 0 0 0"/>
       <site name="sonar_02" pos="0.232 0.134 0.25" euler="0 0 30" size="0.01" group="5" rgba="0 0 0 0"/>

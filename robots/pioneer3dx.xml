@@ -1,4 +1,5 @@
-<!-- Pioneer 3-DX (paper 004), SPECS.md "Robots". Written for rigbench; no public MJCF of this robot exists.
+<!-- Pioneer 3-DX (paper 004); numbers as sim/robot_spec.py (ARIA p3dx-sh.p). Written for rigbench; no public MJCF
+     of this robot exists.
 
      Frame: the base origin is on the ground below the midpoint of the wheel axle (the rotation centre), x forward,
      z up. The composer (sim/world.py) attaches this model and adds the freejoint to the attachment frame, so "base"
@@ -59,9 +60,10 @@
       <site name="floor_cam_mount" pos="0.19 0 0.19" size="0.005" group="5" rgba="0 0 0 0"/>
       <!-- Off the centre line so the head stays out of the rig's front and left camera views. -->
       <site name="ptz_mount" pos="0.12 0.12 0.217" size="0.005" group="5" rgba="0 0 0 0"/>
-      <!-- SICK LMS200 scan plane: x = 21 mm (SPECS), height est. -->
+      <!-- SICK LMS200 scan plane: x = 21 mm (ARIA p3dx-sh.p), height est. -->
       <site name="laser" pos="0.021 0 0.29" size="0.01" group="5" rgba="0 0 0 0"/>
-      <!-- Sonar ring (x, y, heading) from SPECS; height est. Each site's +x is the beam axis. -->
+      <!-- Sonar ring (x, y, heading) from ARIA p3dx-sh.p, as sim/robot_spec.py; height est. Each site's +x is the
+           beam axis. -->
       <site name="sonar_00" pos="0.069 0.136 0.19" euler="0 0 90" size="0.01" group="5" rgba="0 0 0 0"/>
       <site name="sonar_01" pos="0.114 0.119 0.19" euler="0 0 50" size="0.01" group="5" rgba="0 0 0 0"/>
       <site name="sonar_02" pos="0.148 0.078 0.19" euler="0 0 30" size="0.01" group="5" rgba="0 0 0 0"/>

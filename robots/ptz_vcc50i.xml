@@ -1,4 +1,4 @@
-<!-- Canon VC-C50i class pan/tilt/zoom head (SPECS.md "Other sensors"; ARIA ArVCC4): pan +-98 deg at up to 90 deg/s,
+<!-- Canon VC-C50i class pan/tilt/zoom head (ARIA ArVCC4): pan +-98 deg at up to 90 deg/s,
      tilt -30 to +88 deg at up to 70 deg/s (positive tilt looks up), HFOV 45 deg wide to 1.97 deg tele.
 
      sim/world.py attaches this model at a robot's "ptz_mount" site under the sensor's name and sets the camera's fovy.

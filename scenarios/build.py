@@ -1,36 +1,21 @@
-"""From a validated ScenarioSpec to the simulator's typed configuration objects."""
+"""From a validated ScenarioSpec to the simulator: typed configurations, camera naming, and the one world builder
+that `rigbench run` and `rigbench snapshot` share (scene, robot, rig, cameras and the scenario's people)."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
-from rigbench.scenarios.spec import CameraEntry, ScenarioSpec
-from rigbench.sim import presets
-from rigbench.sim.cameras import CameraSpec, camera_from_hfov
+from rigbench.scenarios.families.base import TruthRequest
+from rigbench.scenarios.cameras import camera_spec, resolve_camera, rig_config
+from rigbench.scenarios.spec import ScenarioSpec
 from rigbench.sim.odometry import EncoderParams
 from rigbench.sim.render import TiledRenderer, ViewRequest
-from rigbench.sim.rig import RigConfig
 from rigbench.sim.robot_spec import ROBOT_SPECS
 from rigbench.sim.sensors import SensorConfig
-from rigbench.sim.world import World, WorldConfig
-
-
-def camera_spec(entry: CameraEntry) -> CameraSpec:
-    if entry.preset == "xtion":
-        return presets.xtion(entry.name)
-    if entry.preset == "floor_camera":
-        return presets.floor_camera(entry.name, preset=entry.floor_preset)
-    if entry.preset == "ptz_vcc50i":
-        return presets.ptz_vcc50i(entry.name, hfov_deg=entry.hfov_deg)
-    return camera_from_hfov(entry.name, width_px=entry.width_px, height_px=entry.height_px, hfov_deg=entry.hfov_deg,
-                            rate_hz=entry.rate_hz, kind=entry.kind, depth=entry.depth, mount=entry.mount,
-                            pos_m=entry.pos_m, yaw_deg=entry.yaw_deg, pitch_deg=entry.pitch_deg)
-
-
-def rig_config(spec: ScenarioSpec) -> RigConfig | None:
-    return RigConfig(**spec.rig.model_dump()) if spec.rig is not None else None
+from rigbench.sim.world import World, WorldConfig, compile_mjcf, compose
 
 
 def world_config(spec: ScenarioSpec, *, sensor_visuals: bool = True) -> WorldConfig:
@@ -47,17 +32,19 @@ def world_config(spec: ScenarioSpec, *, sensor_visuals: bool = True) -> WorldCon
                        offscreen_size_px=size)
 
 
-def sensor_config(spec: ScenarioSpec, *, segmentation: bool = False) -> SensorConfig:
+def sensor_config(spec: ScenarioSpec, truth: TruthRequest = TruthRequest()) -> SensorConfig:
+    """The scenario's sensors and noise, rendering the truth that is asked for (and segmentation if the file asks)."""
     odo = spec.odometry
     ticks = odo.ticks_per_rev
     if ticks is None and spec.world.robot is not None:
         ticks = ROBOT_SPECS[spec.world.robot].ticks_per_wheel_rev
-    encoders = EncoderParams(ticks_per_rev=ticks or 19150, scale_error_left=odo.scale_error_left,
-                             scale_error_right=odo.scale_error_right, slip_sigma=odo.slip_sigma)
+    encoder_noise = dict(scale_error_left=odo.scale_error_left, scale_error_right=odo.scale_error_right,
+                         slip_sigma=odo.slip_sigma)
+    encoders = EncoderParams(ticks_per_rev=ticks, **encoder_noise) if ticks else EncoderParams(**encoder_noise)
     s = spec.sensors
     return SensorConfig(encoders=encoders, odometry_rate_hz=odo.rate_hz, laser=s.laser, laser_rate_hz=s.laser_rate_hz,
                         sonar=s.sonar, sonar_rate_hz=s.sonar_rate_hz, grey_noise_sigma=s.grey_noise_sigma,
-                        truth_segmentation=s.segmentation or segmentation)
+                        truth_segmentation=s.segmentation or truth.segmentation, truth_depth=truth.true_depth)
 
 
 def waypoints_xy(spec: ScenarioSpec, world: World) -> np.ndarray:
@@ -91,7 +78,6 @@ def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str
     The jitter has its own random stream (scenario, seed, "people/jitter"), so it never shifts sensor noise."""
     if not spec.people.persons:
         return ()
-    from rigbench.scenarios.selection import resolve_camera
     from rigbench.sim import people as P
     from rigbench.sim.seeding import rng_for
 
@@ -140,3 +126,23 @@ def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str
                                   actions=tuple(actions)))
     return tuple(out)
 
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class BuiltWorld:
+    """A compiled world with the scenario's people in it, and their configurations (for sim.people.People)."""
+
+    world: World
+    persons: tuple
+
+
+def build_world(spec: ScenarioSpec, seed: int) -> BuiltWorld:
+    """The world a scenario runs in, with this seed's people: what `run` and `snapshot` both render."""
+    config = world_config(spec)
+    root, names = compose(config)
+    persons = people_configs(spec, seed, names.cameras)
+    if persons:
+        from rigbench.sim.people import attach_people
+
+        attach_people(persons)(root)
+    return BuiltWorld(World(compile_mjcf(root), names, config), persons)

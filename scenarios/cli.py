@@ -7,9 +7,11 @@ import os
 # Headless rendering is chosen here, at the entry point, before anything imports mujoco (DESIGN.md).
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+import inspect  # noqa: E402
 import json  # noqa: E402
 import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
+from collections.abc import Callable  # noqa: E402
 from typing import Annotated, Optional  # noqa: E402
 
 import typer  # noqa: E402
@@ -23,6 +25,20 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, help="rigbench: a 
 bench_app = typer.Typer(no_args_is_help=True, help="Throughput benchmarks, side by side with the naive way.")
 app.add_typer(bench_app, name="bench")
 console = Console(stderr=True)
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        from rigbench import __version__
+
+        typer.echo(f"rigbench {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(version: Annotated[bool, typer.Option("--version", callback=_print_version, is_eager=True,
+                                                help="Print the version and exit.")] = False) -> None:
+    pass
 
 
 def _load_or_exit(scenario: str, overrides: list[str] | None):
@@ -191,15 +207,31 @@ def bench_render_cmd(
     _report(bench_render(steps=steps, naive_steps=naive_steps), json_out)
 
 
-@bench_app.command("algorithms")
-def bench_algorithms_cmd(
-    json_out: Annotated[bool, typer.Option("--json", help="print the result as JSON")] = False,
-    frames: Annotated[int, typer.Option(help="frames per method")] = 60,
-) -> None:
-    """Milliseconds per 4-camera frame for each camera-selection method."""
-    from rigbench.scenarios.bench_algorithms import bench_algorithms
+def _bench_command(function: Callable[..., dict]) -> Callable[..., None]:
+    """A `rigbench bench` command for a family's benchmark: its keyword arguments become options, plus --json."""
+    params = [p.replace(kind=inspect.Parameter.KEYWORD_ONLY)
+              for p in inspect.signature(function, eval_str=True).parameters.values()]
+    json_param = inspect.Parameter("json_out", inspect.Parameter.KEYWORD_ONLY, default=False, annotation=Annotated[
+        bool, typer.Option("--json", help="print the result as JSON")])
 
-    _report(bench_algorithms(frames=frames), json_out)
+    def command(**options) -> None:
+        json_out = options.pop("json_out")
+        _report(function(**options), json_out)
+
+    command.__signature__ = inspect.Signature([json_param, *params])  # what typer reads
+    command.__doc__ = function.__doc__
+    return command
+
+
+def _register_family_benches() -> None:
+    from rigbench.scenarios.families import FAMILIES
+
+    for family in FAMILIES:
+        for name, function in family.bench.items():
+            bench_app.command(name)(_bench_command(function))
+
+
+_register_family_benches()
 
 
 @bench_app.command("batch")

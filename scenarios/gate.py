@@ -7,20 +7,17 @@ comparison; it prints nothing and never exits (the command line in `scenarios/cl
 
 Decisions:
 
-- Which direction is worse, first match wins:
-  1. the scenario's own criteria (`scenarios.loader.load(name)`): `<= x` / `< x` means higher is worse, `>= x` /
-     `> x` lower is worse, `== x` both;
-  2. when the scenario file cannot be loaded (renamed, or a file outside the suites), the criteria the runs
-     themselves recorded in `runs/*/metrics.json`, which carry the same comparison strings;
-  3. a small table of known metric names (`WORSE_BY_NAME`, shell patterns, first match wins);
-  4. otherwise "both": a move of either sign past the tolerance is a regression, so nothing unknown passes silently.
+- Which direction is worse comes from the metric's `MetricDef` (scenarios/families/base.py), the one source of
+  metric names and directions: the family of the scorer that summary.json records for the scenario key declares
+  it. A metric no family declares (or a summary without a scorer whose name families disagree on) gets "both": a
+  move of either sign past the tolerance is a regression, so nothing unknown passes silently.
 - Tolerance = max(3 * std over seeds (ddof=1, from summary.json), ABS_FLOOR, REL_FLOOR * |expected|). A metric
   identical over seeds (or measured once) gets the floor. The floors live here and nowhere else.
 - `pass_rate` of every scenario is gated too, as a metric with "lower" worse. Its tolerance is ABS_FLOOR: runs are
   deterministic given (scenario, seed), so a spread of pass/fail over seeds says nothing about how much a rerun of
   the same seeds may move, and REL_FLOOR would let one lost pass in 20 runs through; any lost pass is a regression.
-- Timing metrics (`rtf`, anything wall-clock) are excluded from baselines and ignored by the check: they depend on
-  the machine, not on the code.
+- Timing metrics (MetricDef.timing, such as `rtf`, and anything named `*wall_s`) are excluded from baselines and
+  ignored by the check: they depend on the machine, not on the code.
 - A baseline is not made from a batch with errored runs unless asked (`allow_errors`): it would expect the error.
 - A summary that says more runs were planned than finished (`planned` > `runs`, an interrupted batch) fails the
   check with a "(batch)" row: the missing seeds would otherwise shift the statistics silently.
@@ -34,18 +31,16 @@ Decisions:
 
 from __future__ import annotations
 
-import fnmatch
-import json
 import math
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 from rigbench.scenarios import __version__
-from rigbench.scenarios.errors import ScenarioError
-
-Worse = Literal["higher", "lower", "both"]
+from rigbench.scenarios.batch.contract import GateInputError, load_summary, read_json
+from rigbench.scenarios.families import FAMILIES, FamilyRegistry
+from rigbench.scenarios.families.base import Worse
 
 # Tolerance floors, the one place they are set. ABS_FLOOR lets exact metrics (counts, flags, metrics identical over
 # seeds) through float round-off but nothing more; REL_FLOOR keeps a metric that happened to agree closely over two
@@ -57,32 +52,6 @@ STD_FACTOR = 3.0
 PASS_RATE = "pass_rate"
 BATCH_ROW = "(batch)"  # the scenario column of a row about the batch as a whole
 
-# Machine-dependent: never baselined, never checked.
-TIMING_METRICS = ("rtf", "wall_s", "*_wall_s")
-
-# Known metric names when the scenario's criteria say nothing. First match wins, so specific names precede patterns.
-WORSE_BY_NAME: tuple[tuple[str, Worse], ...] = (
-    ("pass_rate", "lower"),
-    ("route_completed", "lower"),
-    ("frames_ratio_min", "lower"),
-    ("waypoints_reached", "lower"),
-    ("switched", "lower"),
-    ("chose_oracle_*", "lower"),
-    ("selected_is_oracle_best", "lower"),
-    ("*agreement*", "lower"),
-    ("*accuracy*", "lower"),
-    ("*recall*", "lower"),
-    ("*precision*", "lower"),
-    ("false_switches", "higher"),
-    ("lost_fraction", "higher"),
-    ("*_latency_s", "higher"),
-    ("*_ate_m", "higher"),
-    ("*_ate_aligned_m", "higher"),
-    ("*_rpe_*", "higher"),
-    ("*drift*", "higher"),
-    ("*_error_*", "higher"),
-)
-
 VERDICT_OK = "ok"
 VERDICT_IMPROVED = "improved"
 VERDICT_REGRESSED = "REGRESSED"
@@ -90,10 +59,6 @@ VERDICT_MISSING_NOW = "missing now"
 VERDICT_MISSING_SCENARIO = "missing scenario"
 VERDICT_NEW = "not in baseline"
 FAILING_VERDICTS = frozenset({VERDICT_REGRESSED, VERDICT_MISSING_NOW, VERDICT_MISSING_SCENARIO})
-
-
-class GateInputError(ScenarioError):
-    """A batch directory or a baseline that cannot be read: names the file. Exit code 2."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -137,23 +102,6 @@ class Verdict:
 # ---------------------------------------------------------------------------------------------------- reading
 
 
-def load_summary(batch_dir: Path) -> dict[str, Any]:
-    """`DIR/summary.json` of a batch, checked for the fields the gate reads.
-
-    Raises:
-      GateInputError: the file is absent, not JSON, or lacks `scenarios`.
-    """
-    path = Path(batch_dir) / "summary.json"
-    doc = _read_json(path, what="a batch summary (run `rigbench batch` first)")
-    scenarios = doc.get("scenarios")
-    if not isinstance(scenarios, dict):
-        raise GateInputError(str(path), "scenarios", "expected a mapping of scenario key -> statistics")
-    for key, entry in scenarios.items():
-        if not isinstance(entry, dict) or not isinstance(entry.get("metrics", {}), dict):
-            raise GateInputError(str(path), f"scenarios.{key}", "expected {scenario, runs, pass_rate, metrics: {...}}")
-    return doc
-
-
 def load_baseline(path: Path) -> dict[str, dict[str, MetricBaseline]]:
     """A baseline file as {scenario key: {metric: MetricBaseline}}.
 
@@ -161,7 +109,7 @@ def load_baseline(path: Path) -> dict[str, dict[str, MetricBaseline]]:
       GateInputError: the file is absent, not JSON, or an entry lacks expected/tolerance/worse of the right type.
     """
     path = Path(path)
-    doc = _read_json(path, what="a baseline (write one with `rigbench baseline DIR --out FILE`)")
+    doc = read_json(path, what="a baseline (write one with `rigbench baseline DIR --out FILE`)")
     scenarios = doc.get("scenarios")
     if not isinstance(scenarios, dict):
         raise GateInputError(str(path), "scenarios", "expected a mapping of scenario key -> {metric: {...}}")
@@ -185,18 +133,6 @@ def load_baseline(path: Path) -> dict[str, dict[str, MetricBaseline]]:
     return out
 
 
-def _read_json(path: Path, *, what: str) -> dict[str, Any]:
-    if not path.is_file():
-        raise GateInputError(str(path), "(file)", f"not found; expected {what}")
-    try:
-        doc = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise GateInputError(str(path), "(json)", f"cannot be read: {exc}") from None
-    if not isinstance(doc, dict):
-        raise GateInputError(str(path), "(top level)", "expected a JSON object")
-    return doc
-
-
 def _is_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
@@ -211,64 +147,20 @@ def _json_number(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else value
 
 
-def is_timing_metric(metric: str) -> bool:
-    return any(fnmatch.fnmatchcase(metric, pattern) for pattern in TIMING_METRICS)
+def is_timing_metric(metric: str, scorer: str | None = None, *, families: FamilyRegistry = FAMILIES) -> bool:
+    """Wall-clock dependent: declared `timing` by its MetricDef, or a wall-time column."""
+    if metric.endswith("wall_s"):
+        return True
+    definition = families.metric(scorer, metric)
+    return definition is not None and definition.timing
 
 
-# ---------------------------------------------------------------------------------------------- directions
-
-
-def worse_from_comparison(comparison: str) -> Worse:
-    """`<= 0.6` -> "higher" (a higher value is what breaks it), `>= 1` -> "lower", `== 3` -> "both"."""
-    op = comparison.strip()[:2]
-    if op.startswith("<"):
-        return "higher"
-    if op.startswith(">"):
-        return "lower"
-    return "both"
-
-
-def worse_from_name(metric: str) -> Worse:
-    for pattern, worse in WORSE_BY_NAME:
-        if fnmatch.fnmatchcase(metric, pattern):
-            return worse
-    return "both"
-
-
-CriteriaLookup = Callable[[str], Mapping[str, str] | None]
-
-
-def scenario_criteria(name: str) -> Mapping[str, str] | None:
-    """{metric: success comparison} from the scenario file, or None when it cannot be loaded."""
-    from rigbench.scenarios.loader import load  # imports the simulator's asset helpers: only when a baseline is made
-
-    try:
-        spec = load(name)
-    except (ScenarioError, OSError):
-        return None
-    return {c.metric: c.success for c in spec.criteria}
-
-
-def run_criteria(batch_dir: Path) -> dict[str, dict[str, str]]:
-    """{scenario name: {metric: success comparison}} as recorded by the runs of a batch (the fallback source)."""
-    out: dict[str, dict[str, str]] = {}
-    for path in sorted((Path(batch_dir) / "runs").rglob("metrics.json")):
-        try:
-            doc = json.loads(path.read_text())
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError):
-            continue  # a broken run document is the batch's problem, reported by its pass rate
-        for c in doc.get("criteria") or []:
-            if isinstance(c, dict) and isinstance(c.get("metric"), str) and isinstance(c.get("success"), str):
-                out.setdefault(str(doc.get("scenario")), {}).setdefault(c["metric"], c["success"])
-    return out
-
-
-def worse_direction(metric: str, *, criteria: Mapping[str, str] | None) -> Worse:
+def worse_direction(metric: str, scorer: str | None, *, families: FamilyRegistry = FAMILIES) -> Worse:
+    """Which direction of change is a regression, from the metric's MetricDef ("both" for an undeclared one)."""
     if metric == PASS_RATE:
         return "lower"
-    if criteria and metric in criteria:
-        return worse_from_comparison(criteria[metric])
-    return worse_from_name(metric)
+    definition = families.metric(scorer, metric)
+    return definition.worse if definition is not None else "both"
 
 
 # ------------------------------------------------------------------------------------------------ baseline
@@ -287,13 +179,13 @@ class BaselineDraft:
     skipped: tuple[str, ...]
 
 
-def make_baseline(batch_dir: Path, *, criteria_of: CriteriaLookup = scenario_criteria,
+def make_baseline(batch_dir: Path, *, families: FamilyRegistry = FAMILIES,
                   allow_errors: bool = False) -> BaselineDraft:
     """A baseline from a batch: expected = the mean over seeds, tolerance from their spread.
 
     Args:
-      batch_dir: a batch directory with summary.json (and runs/, read for recorded criteria as a fallback).
-      criteria_of: scenario name -> {metric: success comparison}, or None when the scenario cannot be loaded.
+      batch_dir: a batch directory with summary.json.
+      families: where the metrics' directions come from (their MetricDefs).
       allow_errors: make a baseline even though some runs errored (their pass rate is then what is expected).
 
     Raises:
@@ -305,20 +197,11 @@ def make_baseline(batch_dir: Path, *, criteria_of: CriteriaLookup = scenario_cri
         raise GateInputError(str(Path(batch_dir) / "summary.json"), "errors",
                              f"{errors} runs errored (see runs/*/metrics.json); a baseline would expect that. Fix "
                              "them and rerun the batch, or pass --allow-errors")
-    recorded: dict[str, dict[str, str]] | None = None
-    cache: dict[str, Mapping[str, str] | None] = {}
     scenarios: dict[str, dict[str, Any]] = {}
     skipped: list[str] = []
     for key in sorted(summary["scenarios"]):
         entry = summary["scenarios"][key]
-        name = str(entry.get("scenario", key.split("[", 1)[0]))
-        if name not in cache:
-            cache[name] = criteria_of(name)
-            if cache[name] is None:
-                if recorded is None:
-                    recorded = run_criteria(batch_dir)
-                cache[name] = recorded.get(name)
-        criteria = cache[name]
+        scorer = entry.get("scorer") if isinstance(entry.get("scorer"), str) else None
         metrics: dict[str, Any] = {}
         pass_rate = _as_float(entry.get(PASS_RATE))
         if math.isfinite(pass_rate):
@@ -326,7 +209,7 @@ def make_baseline(batch_dir: Path, *, criteria_of: CriteriaLookup = scenario_cri
         else:
             skipped.append(f"{key}: {PASS_RATE} (no number in summary.json)")
         for metric in sorted(entry.get("metrics", {})):
-            if is_timing_metric(metric) or metric == PASS_RATE:
+            if is_timing_metric(metric, scorer, families=families) or metric == PASS_RATE:
                 continue
             stats = entry["metrics"][metric]
             mean = _as_float(stats.get("mean")) if isinstance(stats, dict) else math.nan
@@ -335,7 +218,7 @@ def make_baseline(batch_dir: Path, *, criteria_of: CriteriaLookup = scenario_cri
                 continue
             std = _as_float(stats.get("std"))
             metrics[metric] = {"expected": mean, "tolerance": tolerance_for(expected=mean, std=std),
-                               "worse": worse_direction(metric, criteria=criteria)}
+                               "worse": worse_direction(metric, scorer, families=families)}
         scenarios[key] = metrics
     doc = {"suite": summary.get("suite"), "created_from": str(batch_dir), "rigbench": __version__,
            "scenarios": scenarios}
@@ -367,8 +250,9 @@ def judge(metric_baseline: MetricBaseline, now: float) -> str:
 
 
 def _current_metrics(entry: Mapping[str, Any]) -> dict[str, float]:
+    scorer = entry.get("scorer") if isinstance(entry.get("scorer"), str) else None
     out = {metric: _as_float(stats.get("mean") if isinstance(stats, dict) else None)
-           for metric, stats in entry.get("metrics", {}).items() if not is_timing_metric(metric)}
+           for metric, stats in entry.get("metrics", {}).items() if not is_timing_metric(metric, scorer)}
     if PASS_RATE in entry:
         out[PASS_RATE] = _as_float(entry[PASS_RATE])
     return out
@@ -412,9 +296,8 @@ def gate_fails(verdicts: Iterable[Verdict], *, strict: bool = False) -> bool:
 
 
 __all__ = [
-    "ABS_FLOOR", "REL_FLOOR", "STD_FACTOR", "PASS_RATE", "BATCH_ROW", "TIMING_METRICS", "WORSE_BY_NAME",
-    "FAILING_VERDICTS",
+    "ABS_FLOOR", "REL_FLOOR", "STD_FACTOR", "PASS_RATE", "BATCH_ROW", "FAILING_VERDICTS",
     "GateInputError", "MetricBaseline", "Verdict", "BaselineDraft", "load_summary", "load_baseline",
-    "make_baseline", "check", "judge", "gate_fails", "tolerance_for", "worse_direction", "worse_from_comparison",
-    "worse_from_name", "is_timing_metric", "scenario_criteria", "run_criteria", "default_baseline_path",
+    "make_baseline", "check", "judge", "gate_fails", "tolerance_for", "worse_direction", "is_timing_metric",
+    "default_baseline_path",
 ]

@@ -10,9 +10,10 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
+from rigbench.scenarios.cameras import resolve_camera
 from rigbench.scenarios.errors import ScenarioError
-from rigbench.scenarios.scoring import SCORER_METRICS
-from rigbench.scenarios.spec import SELECTION_METHODS, ScenarioSpec
+from rigbench.scenarios.families import FAMILIES, Family, FamilyRegistry, UnknownScorerError
+from rigbench.scenarios.spec import ScenarioSpec
 from rigbench.sim.assets import AssetError, scene_path
 from rigbench.sim.rig import RigConfig, RigConfigError
 
@@ -92,7 +93,40 @@ def _scene_sites(scene: str) -> set[str]:
     return {el.get("name") for el in root.iter("site") if el.get("name")}
 
 
-def load(name_or_path: str, overrides: Sequence[str] = ()) -> ScenarioSpec:
+def _validation_error(file: str, exc: ValidationError, prefix: Sequence[Any] = ()) -> ScenarioError:
+    err = exc.errors()[0]
+    msg = err["msg"]
+    if err["type"] == "extra_forbidden":
+        msg = "unknown key"
+    return ScenarioError(file, _field([*prefix, *err["loc"]]), f"{msg} (got {err.get('input')!r})"[:400])
+
+
+def _sections(spec: ScenarioSpec, family: Family, file: str) -> dict[str, Any]:
+    """The family's sections validated with its models; a top-level key no section claims is an unknown key."""
+    raw = spec.sections
+    for key in raw:
+        if key not in family.sections:
+            raise ScenarioError(file, key, f"unknown key (got {raw[key]!r})"[:400]
+                                + (f"; family {family.name!r} has sections {sorted(family.sections)}"
+                                   if family.sections else ""))
+    out: dict[str, Any] = {}
+    for key, section in family.sections.items():
+        if key not in raw or raw[key] is None:
+            out[key] = None if section.required else section.model()
+            continue
+        try:
+            out[key] = section.model.model_validate(raw[key])
+        except ValidationError as exc:
+            raise _validation_error(file, exc, (key,)) from None
+    return out
+
+
+def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRegistry = FAMILIES) -> ScenarioSpec:
+    """A scenario file (or name) with `--set` overrides, validated: the common sections, then the family's.
+
+    Raises:
+      ScenarioError: names the file, the field and what was expected (exit code 2 at the command line).
+    """
     path = resolve(name_or_path)
     file = str(path)
     try:
@@ -105,16 +139,19 @@ def load(name_or_path: str, overrides: Sequence[str] = ()) -> ScenarioSpec:
     try:
         spec = ScenarioSpec.model_validate(data)
     except ValidationError as exc:
-        err = exc.errors()[0]
-        msg = err["msg"]
-        if err["type"] == "extra_forbidden":
-            msg = "unknown key"
-        raise ScenarioError(file, _field(err["loc"]), f"{msg} (got {err.get('input')!r})"[:400]) from None
-    _check_semantics(spec, file)
+        raise _validation_error(file, exc) from None
+    try:
+        family = families.for_scorer(spec.scorer)
+    except UnknownScorerError as exc:
+        raise ScenarioError(file, "scorer", str(exc)) from None
+    spec = spec.with_sections(_sections(spec, family, file))
+    _check_semantics(spec, file, family)
+    family.validate(spec, file)
+    _check_people(spec, file)
     return spec
 
 
-def _check_semantics(spec: ScenarioSpec, file: str) -> None:
+def _check_semantics(spec: ScenarioSpec, file: str, family: Family) -> None:
     try:
         scene_path(spec.world.scene)
     except AssetError as exc:
@@ -126,7 +163,7 @@ def _check_semantics(spec: ScenarioSpec, file: str) -> None:
             raise ScenarioError(file, "rig", str(exc)) from None
         if spec.world.robot is None:
             raise ScenarioError(file, "rig", "a rig needs a robot (world.robot is null)")
-    known = SCORER_METRICS[spec.scorer]
+    known = {m.name for m in family.metrics(spec.scorer)}
     for i, criterion in enumerate(spec.criteria):
         if criterion.metric not in known:
             raise ScenarioError(file, f"criteria[{i}].metric",
@@ -139,8 +176,6 @@ def _check_semantics(spec: ScenarioSpec, file: str) -> None:
                                 f"scene {spec.world.scene!r} has no sites starting with {motion.waypoints!r}")
     if motion.kind != "stand" and spec.world.robot is None:
         raise ScenarioError(file, "motion.kind", "a moving scenario needs a robot")
-    _check_selection(spec, file)
-    _check_people(spec, file)
 
 
 def _scene_bodies(scene: str) -> set[str]:
@@ -149,8 +184,6 @@ def _scene_bodies(scene: str) -> set[str]:
 
 
 def _check_people(spec: ScenarioSpec, file: str) -> None:
-    from rigbench.scenarios.selection import resolve_camera
-
     sites = _scene_sites(spec.world.scene)
     bodies = _scene_bodies(spec.world.scene)
     names = set()
@@ -175,50 +208,3 @@ def _check_people(spec: ScenarioSpec, file: str) -> None:
             if body is not None and body not in bodies:
                 raise ScenarioError(file, f"{field}.body", f"scene {spec.world.scene!r} has no body {body!r}; "
                                     f"bodies: {sorted(bodies)}")
-
-
-def _check_selection(spec: ScenarioSpec, file: str) -> None:
-    from rigbench.algorithms.camera_selection import PolicyLoadError, load_policy, resolve_factory
-    from rigbench.scenarios.selection import camera_rates, method_params, resolve_camera, selection_cameras, selection_rate_hz
-
-    sel = spec.selection
-    if spec.scorer in ("camera_switch", "camera_select") and sel is None:
-        raise ScenarioError(file, "selection", f"scorer {spec.scorer!r} scores a camera-selection method: give "
-                            "selection.method (a registered name or package.module:callable)")
-    if sel is None:
-        return
-    known = sorted(camera_rates(spec))
-    for i, camera in enumerate(sel.cameras or ()):
-        if resolve_camera(spec, camera) is None:
-            raise ScenarioError(file, f"selection.cameras[{i}]", f"the scenario has no camera {camera!r}; "
-                                f"cameras: {known}")
-    cameras = selection_cameras(spec)
-    main = resolve_camera(spec, sel.main_camera)
-    if main is None or main not in cameras:
-        raise ScenarioError(file, "selection.main_camera", f"{sel.main_camera!r} is not one of the selection's "
-                            f"cameras {list(cameras)} (the rig has units {list(spec.rig.units) if spec.rig else []})")
-    try:
-        resolve_factory(sel.import_path)
-    except PolicyLoadError as exc:
-        raise ScenarioError(file, "selection.method", f"{exc}; registered methods: {sorted(SELECTION_METHODS)}") \
-            from None
-    rate_hz = selection_rate_hz(spec)
-    frame_s = 1.0 / rate_hz
-    params = method_params(spec)
-    for key in ("segment_s", "window_s"):
-        value = params.get(key)
-        if value is not None and (not isinstance(value, (int, float)) or value < frame_s):
-            raise ScenarioError(file, f"selection.params.{key}", f"{value!r} is shorter than one frame "
-                                f"({frame_s:.4g} s at {rate_hz:g} Hz)")
-    for key, value in (("oracle.segment_s", spec.oracle.segment_s), ("oracle.window_s", spec.oracle.window_s)):
-        if value is not None and value < frame_s:
-            raise ScenarioError(file, key, f"{value!r} is shorter than one frame ({frame_s:.4g} s at {rate_hz:g} Hz)")
-    template = params.get("template_path")
-    if template is not None and not Path(template).is_file():
-        raise ScenarioError(file, "selection.params.template_path", f"no template image at {template} "
-                            "(relative paths are taken from scenes/)")
-    try:  # building the method checks its parameters (names, types, ranges) before anything runs
-        load_policy(sel.import_path, params)
-    except (PolicyLoadError, ValueError, TypeError) as exc:
-        raise ScenarioError(file, "selection.params", str(exc)) from None
-

@@ -1,12 +1,16 @@
-"""The robot's motion script of a scenario: stand still, hold a velocity, or follow waypoints.
+"""The robot's driver: the scenario's motion script (stand still, hold a velocity, follow waypoints) or, in the
+closed loop, the wheel set-points a host commands.
 
-This is part of the scenario's definition, not robot software, so it steers from the true pose (sim.drive says why).
+Both go through the robot's drive limits (sim.drive.DriveController). The script is part of the scenario's
+definition, not robot software, so it steers from the true pose (sim.drive says why); a host's command comes from
+what the method saw.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from rigbench.algorithms.types import WheelCommand
 from rigbench.scenarios.spec import MotionSpec
 from rigbench.sim.drive import DriveController, WaypointFollower
 from rigbench.sim.robot_spec import ROBOT_SPECS
@@ -18,6 +22,7 @@ class Motion:
         self.spec = spec
         self._follower = None
         self._controller = None
+        self._commanded = None
         if world.config.robot is None:
             return
         robot = ROBOT_SPECS[world.config.robot]
@@ -25,14 +30,20 @@ class Motion:
             self._follower = WaypointFollower(robot, waypoints_xy, speed_m_s=spec.speed_m_s,
                                               tolerance_m=spec.tolerance_m, loop=spec.loop)
             self._n_waypoints = len(waypoints_xy)
+            self._commanded = DriveController(robot)
         else:
             self._controller = DriveController(robot)
+            # One controller for the script and a host's commands, so a hand-over keeps the wheels' speed continuous.
+            self._commanded = self._controller
 
     def paused(self, t_s: float) -> bool:
         return any(start <= t_s < start + duration for start, duration in self.spec.pauses)
 
-    def update(self, world: World, dt_s: float) -> None:
-        if self._follower is not None:
+    def update(self, world: World, dt_s: float, command: WheelCommand | None = None) -> None:
+        """One control tick: the host's wheel command when there is one, else the script."""
+        if command is not None and self._commanded is not None:
+            state = self._commanded.step(command.v_m_s, command.omega_rad_s, dt_s)
+        elif self._follower is not None:
             state = self._follower.step(world.base_pose2d(), dt_s)
         elif self._controller is not None:
             # Pauses ramp down and up again through the controller's acceleration limits, as a real stop would.

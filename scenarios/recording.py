@@ -1,6 +1,7 @@
 """Rerun recording of a run: scene geometry, true and odometry trajectories, every camera as a pinhole with its
 image, depth and segmentation, and the metrics as time series, on one sim-time timeline, laid out by a blueprint.
-Written straight to an .rrd file: no viewer needed."""
+A family adds its own views and per-tick logging (`RecordViews`). Written straight to an .rrd file: no viewer
+needed."""
 
 from __future__ import annotations
 
@@ -11,12 +12,12 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from rigbench.algorithms.camera_selection import Selection
+from typing import Any
+
 from rigbench.algorithms.types import Observation
-from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.scenarios.context import RunContext
+from rigbench.scenarios.families.base import RecordViews
 from rigbench.sim.ground_truth import GeomClasses, Truth
-from rigbench.sim.sensors import SensorSuite
-from rigbench.sim.world import World
 
 TIMELINE = "sim_time"
 
@@ -33,21 +34,11 @@ def _rgba_u8(model: mujoco.MjModel, g: int) -> np.ndarray:
     return (np.clip(rgba, 0, 1) * 255).astype(np.uint8)
 
 
-def blueprint(cameras: list[str], selection_cameras: tuple[str, ...] = ()) -> rrb.Blueprint:
+def blueprint(cameras: list[str], family_views: list[Any] = ()) -> rrb.Blueprint:
     views = [rrb.Spatial2DView(name=c, origin=f"/world/cameras/{c}") for c in cameras]
     right = rrb.Grid(*views) if views else rrb.TextDocumentView(name="summary", origin="/summary")
-    if selection_cameras:
-        # Camera selection: the method's main camera beside the oracle's best, each camera's visible static world,
-        # and the queue histograms of paper 000 (scrub the timeline to watch them change, as in its Fig. 4 and 6).
-        right = rrb.Vertical(
-            right,
-            rrb.Horizontal(
-                rrb.TimeSeriesView(name="main camera vs oracle", origin="/metrics/selection"),
-                rrb.TimeSeriesView(name="visible static world", origin="/metrics/visibility"),
-                rrb.TimeSeriesView(name="oracle score", origin="/metrics/oracle")),
-            rrb.Horizontal(*[rrb.BarChartView(name=f"histogram {c}", origin=f"/selection/histograms/{c}")
-                             for c in selection_cameras]),
-            row_shares=[3, 2, 1])
+    if family_views:
+        right = rrb.Vertical(right, *family_views, row_shares=[3, *([1.5] * len(family_views))])
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(rrb.Spatial3DView(name="world", origin="/world"),
@@ -56,29 +47,24 @@ def blueprint(cameras: list[str], selection_cameras: tuple[str, ...] = ()) -> rr
         rrb.TimePanel(state="collapsed"))
 
 
-STATIC_COLOUR = [40, 220, 90]  # static features (|flow| < V_min)
-MOVING_COLOUR = [240, 60, 40]
-MAIN_COLOUR = [255, 210, 0]
-
-
 class Recording:
-    def __init__(self, path: Path, spec: ScenarioSpec, world: World, suite: SensorSuite) -> None:
+    def __init__(self, path: Path, ctx: RunContext, views: RecordViews | None = None) -> None:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        spec = ctx.spec
         self.spec = spec
-        self.world = world
+        self.world = ctx.world
+        self._views = views
         self._every = spec.record.image_every
         self._seg_every = spec.record.segmentation_every
         self._depth_every = spec.record.depth_every
         self._frame_count: dict[str, int] = {}
         self._true_xyz: list[np.ndarray] = []
         self._odom_xyz: list[np.ndarray] = []
-        self._calibration = suite.calibration()
+        self._calibration = ctx.calibration
         self.rec = rr.RecordingStream("rigbench", recording_id=f"{spec.name}")
-        from rigbench.scenarios.selection import selection_cameras
-
-        self._selection_cameras = selection_cameras(spec) if spec.selection is not None else ()
-        self.rec.save(str(self.path), default_blueprint=blueprint(list(self._calibration), self._selection_cameras))
+        self.rec.save(str(self.path), default_blueprint=blueprint(list(self._calibration),
+                                                                  views.views() if views is not None else []))
         self._log_static()
 
     def _log_static(self) -> None:
@@ -133,7 +119,7 @@ class Recording:
                 image_plane_distance=0.3), static=True)
         rec.log("/metrics/odom_error_m", rr.SeriesLines(names="odometry position error [m]"), static=True)
 
-    def log(self, obs: Observation, truth: Truth, series: dict[str, float]) -> None:
+    def log(self, obs: Observation, truth: Truth, series: dict[str, float], output: Any = None) -> None:
         rec = self.rec
         rec.set_time(TIMELINE, duration=truth.stamp_s)
         if truth.T_world_base is not None and obs.odometry is not None:
@@ -164,26 +150,8 @@ class Recording:
             vis = truth.visibility.get(name)
             if vis is not None:
                 rec.log(f"/metrics/visibility/{name}", rr.Scalars(vis.static_fraction))
-
-    def log_selection(self, selection: Selection) -> None:
-        """The method's view of this tick: static and moving features on each image, the main camera framed, the
-        queue histograms. (The main camera and the oracle's best index, as series, come with `log`.)"""
-        rec = self.rec
-        debug = selection.debug or {}
-        static_px, moving_px = debug.get("static_px", {}), debug.get("moving_px", {})
-        for c in self._selection_cameras:
-            path = f"/world/cameras/{c}/image"
-            if c in static_px:
-                rec.log(f"{path}/static_features", rr.Points2D(static_px[c], colors=STATIC_COLOUR, radii=1.5))
-                rec.log(f"{path}/moving_features", rr.Points2D(moving_px[c], colors=MOVING_COLOUR, radii=1.5))
-            k = self._calibration[c].intrinsics
-            if c == selection.main_camera:
-                rec.log(f"{path}/main", rr.Boxes2D(mins=[2, 2], sizes=[k.width_px - 4, k.height_px - 4],
-                                                   colors=MAIN_COLOUR, labels="main", radii=2.0))
-            else:
-                rec.log(f"{path}/main", rr.Clear(recursive=False))
-        for c, hist in debug.get("histograms", {}).items():
-            rec.log(f"/selection/histograms/{c}", rr.BarChart(np.asarray(hist, dtype=np.float64)))
+        if output is not None and self._views is not None:
+            self._views.log(rec, output)
 
     def log_metrics(self, metrics: dict[str, float]) -> None:
         rec = self.rec

@@ -1,17 +1,18 @@
 """The HTML report of a batch: one self-contained page, DIR/report.html, with its plots also under DIR/plots/.
 
-Reads the shared batch contract: `summary.json` (required), `plan.json` (run ids and variants; optional),
-`runs/<run_id>/metrics.json` (one per run) and, where a scorer wrote one, `runs/<run_id>/timeline.csv`.
+Reads the batch contract (scenarios/batch/contract.py): `summary.json` (required), `plan.json` (run ids and
+variants; optional), `runs/<run_id>/metrics.json` (one per run) and the figures each run lists there.
 
 The page holds:
 - a header: suite, number of runs, passed / failed / errored counts;
 - the summary table, per scenario key and metric: mean ± std, min, max and the 95 % CI from summary.json, coloured
   by the criteria levels the runs reached (green: every run met `success`; amber: some only `acceptable`; red: some
   failed or lacked the metric); metrics without a criterion stay uncoloured;
-- per scenario family (first path component of the name) one figure: for every metric a box plot over seeds per
-  scenario key, with each run drawn as a point, and the success bound as a dashed line;
-- for every run with a `timeline.csv` (camera-switch scorers): main_camera against oracle_best as stairs over
-  stamp_s with the blocked spans shaded, and the `static_fraction/<camera>` columns as lines below;
+- per scenario group (first path component of the name) one figure: for every metric a box plot over seeds per
+  scenario key, with each run drawn as a point, the success bound as a dashed line, and the metric's unit (from
+  its MetricDef) in the panel title;
+- every figure a run wrote (metrics.json `figures`: the family's timelines, histograms, segment scores), embedded
+  as the run drew it, never redrawn here;
 - the failures: each errored or failed run with its error, traceback and failed criteria, HTML-escaped; runs the
   plan lists but that wrote no result are listed too.
 
@@ -22,14 +23,11 @@ tag, so two reports of the same batch differ only in the generation timestamp of
 from __future__ import annotations
 
 import base64
-import csv
 import datetime as dt
 import html
 import io
-import json
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -38,100 +36,12 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from rigbench.scenarios.atomic import write_bytes
-from rigbench.scenarios.gate import GateInputError, load_summary
+from rigbench.scenarios.batch.contract import RunRecord, load_runs, load_summary
+from rigbench.scenarios.families import FAMILIES, FamilyRegistry
 
 PLOT_DPI = 80
 PLOT_COLUMNS = 4
 MAX_TICK_CHARS = 24
-_TRUE_STRINGS = frozenset({"1", "1.0", "true", "True", "yes"})
-
-
-@dataclass(frozen=True, slots=True, eq=False)
-class RunRecord:
-    """One run of the batch as the report sees it. `doc` is None when the run wrote no metrics.json."""
-
-    run_id: str
-    scenario: str
-    variant: str
-    seed: int | None
-    run_dir: Path
-    doc: Mapping[str, Any] | None
-
-    @property
-    def key(self) -> str:
-        return scenario_key(self.scenario, self.variant)
-
-    @property
-    def family(self) -> str:
-        return family_of(self.scenario)
-
-    @property
-    def status(self) -> str:
-        return "missing" if self.doc is None else str(self.doc.get("status", "error"))
-
-
-def scenario_key(scenario: str, variant: str) -> str:
-    """The summary's key: the scenario name, plus "[variant]" when the run has parameter overrides."""
-    return f"{scenario}[{variant}]" if variant else scenario
-
-
-def family_of(scenario: str) -> str:
-    return scenario.split("/", 1)[0]
-
-
-# ---------------------------------------------------------------------------------------------------- reading
-
-
-def load_runs(batch_dir: Path) -> list[RunRecord]:
-    """Every run of a batch: the plan's runs in plan order, then any run directory the plan does not list."""
-    batch_dir = Path(batch_dir)
-    runs_dir = batch_dir / "runs"
-    planned: list[dict[str, Any]] = []
-    plan_path = batch_dir / "plan.json"
-    if plan_path.is_file():
-        try:
-            planned = list(json.loads(plan_path.read_text()).get("runs") or [])
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError) as exc:
-            raise GateInputError(str(plan_path), "(json)", f"cannot be read: {exc}") from None
-    records: list[RunRecord] = []
-    seen: set[str] = set()
-    for entry in planned:
-        run_id = str(entry["run_id"])
-        seen.add(run_id)
-        doc = _read_doc(runs_dir / run_id / "metrics.json")
-        records.append(RunRecord(run_id, str(entry.get("scenario") or (doc or {}).get("scenario", run_id)),
-                                 str(entry.get("variant") or ""), entry.get("seed"), runs_dir / run_id, doc))
-    for path in sorted(runs_dir.rglob("metrics.json")) if runs_dir.is_dir() else []:
-        run_id = path.parent.relative_to(runs_dir).as_posix()
-        if run_id in seen:
-            continue
-        doc = _read_doc(path)
-        last = run_id.rsplit("/", 1)[-1]
-        # run_id = "<scenario>/seed_<n>[__<variant>]" (batch contract): the variant follows the first "__".
-        variant = last.split("__", 1)[1] if "__" in last else ""
-        scenario = str((doc or {}).get("scenario") or run_id.rsplit("/", 1)[0].replace("__", "/"))
-        records.append(RunRecord(run_id, scenario, variant, (doc or {}).get("seed"), path.parent, doc))
-    return records
-
-
-def _read_doc(path: Path) -> dict[str, Any] | None:
-    try:
-        doc = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
-        return None
-    return doc if isinstance(doc, dict) else None
-
-
-def read_timeline(path: Path) -> dict[str, list[str]] | None:
-    """The columns of a timeline.csv (stamp_s, main_camera, oracle_best, blocked, static_fraction/<camera>)."""
-    try:
-        with path.open(newline="") as fh:
-            rows = list(csv.DictReader(fh))
-    except (OSError, UnicodeDecodeError, csv.Error):
-        return None
-    if not rows or "stamp_s" not in rows[0]:
-        return None
-    return {name: [row.get(name) or "" for row in rows] for name in rows[0]}
 
 
 # ----------------------------------------------------------------------------------------------------- plots
@@ -172,7 +82,13 @@ def family_labels(runs: Sequence[RunRecord]) -> list[tuple[str, str]]:
     return list(zip(short, keys))
 
 
-def family_plot(family: str, runs: Sequence[RunRecord]) -> bytes | None:
+def _unit(runs: Sequence[RunRecord], metric: str, families: FamilyRegistry) -> str:
+    scorer = next((str(r.doc["scorer"]) for r in runs if r.doc and r.doc.get("scorer")), None)
+    definition = families.metric(scorer, metric)
+    return f" [{definition.unit}]" if definition is not None and definition.unit not in ("", "1") else ""
+
+
+def family_plot(family: str, runs: Sequence[RunRecord], families: FamilyRegistry = FAMILIES) -> bytes | None:
     """Box plot (with the runs as points) of every metric over seeds, one box per scenario key of the family.
 
     The success bound of a metric's criterion is drawn as a dashed line when it falls inside the data's range, and
@@ -207,40 +123,10 @@ def family_plot(family: str, runs: Sequence[RunRecord]) -> bytes | None:
         low, high = ax.get_ylim()
         if bound is not None and low <= bound <= high:
             ax.axhline(bound, color="tab:green", ls="--", lw=1)
-        ax.set_title(f"{metric} ({success})" if success else metric, fontsize=9)
+        label = f"{metric}{_unit(scored, metric, families)}"
+        ax.set_title(f"{label} ({success})" if success else label, fontsize=9)
         ax.set_xticks(positions, labels, fontsize=7, rotation=20 if len(keys) > 1 else 0)
         ax.tick_params(axis="y", labelsize=7)
-    return _png(fig)
-
-
-def timeline_plot(run: RunRecord, columns: Mapping[str, Sequence[str]]) -> bytes:
-    """main_camera vs oracle_best as stairs over stamp_s (blocked spans shaded), static fractions below."""
-    stamps_s = np.array([_float(v) for v in columns["stamp_s"]])
-    fractions = sorted(c for c in columns if c.startswith("static_fraction/"))
-    chosen = [v for v in columns.get("main_camera", [])]
-    oracle = [v for v in columns.get("oracle_best", [])]
-    cameras = sorted({v for v in chosen + oracle if v} | {c.split("/", 1)[1] for c in fractions})
-    index = {name: i for i, name in enumerate(cameras)}
-    fig = Figure(figsize=(9, 4.2), layout="constrained")
-    fig.suptitle(f"{run.run_id}: camera-switch timeline", fontsize=10)
-    top = fig.add_subplot(2, 1, 1)
-    bottom = fig.add_subplot(2, 1, 2, sharex=top)
-    blocked = np.array([v.strip() in _TRUE_STRINGS for v in columns.get("blocked", [""] * len(stamps_s))])
-    if blocked.any():
-        top.fill_between(stamps_s, 0, 1, where=blocked, step="post", color="tab:red", alpha=0.15,
-                         transform=top.get_xaxis_transform(), label="blocked")
-    for name, values, style in (("main_camera", chosen, "-"), ("oracle_best", oracle, "--")):
-        if values:
-            y = np.array([index.get(v, math.nan) for v in values], dtype=float)
-            top.step(stamps_s, y, where="post", ls=style, label=name)
-    top.set_yticks(range(len(cameras)), cameras, fontsize=7)
-    top.legend(fontsize=7, loc="upper right")
-    for column in fractions:
-        bottom.plot(stamps_s, [_float(v) for v in columns[column]], lw=1, label=column.split("/", 1)[1])
-    bottom.set_ylabel("static fraction", fontsize=8)
-    bottom.set_xlabel("stamp [s]", fontsize=8)
-    if fractions:
-        bottom.legend(fontsize=7, loc="upper right", ncols=min(4, len(fractions)))
     return _png(fig)
 
 
@@ -360,13 +246,10 @@ def write_report(batch_dir: Path, *, out: Path | None = None, generated_at: str 
                 body.append("<ul>" + "".join(f"<li>{html.escape(label)}: {html.escape(key)}</li>"
                                              for label, key in labels) + "</ul>")
         for r in family_runs:
-            timeline = r.run_dir / "timeline.csv"
-            columns = read_timeline(timeline) if timeline.is_file() else None
-            if columns is None:
-                continue
-            png = timeline_plot(r, columns)
-            write_bytes(plots_dir / f"timeline__{r.run_id.replace('/', '__')}.png", png)
-            body.append(f"<h3>{html.escape(r.run_id)}</h3>{_img(png, r.run_id + ' timeline')}")
+            figures = r.figures
+            if figures:
+                body.append(f"<h3>{html.escape(r.run_id)}</h3>"
+                            + "".join(_img(path.read_bytes(), f"{r.run_id} {path.stem}") for path in figures))
     body += ["<h2>Failures</h2>", _failures(runs)]
     page = (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>rigbench {html.escape(str(suite))}"
             f"</title><style>{_CSS}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
@@ -375,5 +258,4 @@ def write_report(batch_dir: Path, *, out: Path | None = None, generated_at: str 
     return out
 
 
-__all__ = ["RunRecord", "write_report", "load_runs", "read_timeline", "family_plot", "family_labels", "timeline_plot",
-           "scenario_key", "family_of"]
+__all__ = ["write_report", "family_plot", "family_labels"]

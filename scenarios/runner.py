@@ -1,6 +1,11 @@
 """Run one scenario: build the world, drive it, render the sensors due at each tick, score, write the result.
 
-The result is one JSON document (DESIGN.md). It is written atomically; a run that raises is recorded as failed
+The loop, per physics step: at control ticks the host's commands (or the scripted motion) and the PTZ heads, then
+the people, capture, host.step, scorer.observe, the recording, world.step. It names no family: the scenario's
+`scorer:` picks one from the registry, and the family supplies the host, the scorer, the truth to render and the
+Rerun views.
+
+The result is one JSON document (metrics.json). It is written atomically; a run that raises is recorded as failed
 with its error and traceback (exit code 3), and nothing else is lost.
 """
 
@@ -8,21 +13,24 @@ from __future__ import annotations
 
 import time
 import traceback
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from rigbench.algorithms.types import Commands
 from rigbench.scenarios import __version__
 from rigbench.scenarios.atomic import write_json
-from rigbench.scenarios.build import people_configs, sensor_config, waypoints_xy, world_config
+from rigbench.scenarios.build import build_world, sensor_config, waypoints_xy
+from rigbench.scenarios.cameras import camera_rates
+from rigbench.scenarios.context import RunContext
 from rigbench.scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RUN_ERROR
+from rigbench.scenarios.families import FAMILIES, FamilyRegistry
+from rigbench.scenarios.families.base import TruthRequest
 from rigbench.scenarios.motion import Motion
-from rigbench.scenarios.scoring import make_scorer
 from rigbench.scenarios.spec import ScenarioSpec, compare
-from rigbench.scenarios.selection import SelectionHost
+from rigbench.sim.ptz import ptz_heads
 from rigbench.sim.seeding import rng_for
 from rigbench.sim.sensors import SensorSuite
-from rigbench.sim.world import World, compile_mjcf, compose
 
 CONTROL_RATE_HZ = 50.0
 
@@ -33,6 +41,8 @@ class RunResult:
     seed: int
     passed: bool
     status: str  # "passed" | "failed" (criteria) | "error" (the run itself failed)
+    scorer: str = ""
+    family: str = ""
     metrics: dict[str, float] = field(default_factory=dict)
     criteria: list[dict[str, Any]] = field(default_factory=list)
     sim_s: float = 0.0
@@ -40,6 +50,7 @@ class RunResult:
     frames: dict[str, int] = field(default_factory=dict)
     frames_expected: dict[str, int] = field(default_factory=dict)
     parameters: dict[str, Any] = field(default_factory=dict)
+    figures: list[str] = field(default_factory=list)  # PNGs the run wrote next to metrics.json
     error: str | None = None
     traceback: str | None = None
 
@@ -48,10 +59,10 @@ class RunResult:
         return {"passed": EXIT_PASSED, "failed": EXIT_FAILED_CRITERIA}.get(self.status, EXIT_RUN_ERROR)
 
     def to_json(self) -> dict[str, Any]:
-        doc = {"scenario": self.scenario, "seed": self.seed, "rigbench": __version__, "passed": self.passed,
-               "status": self.status, "metrics": self.metrics, "criteria": self.criteria, "sim_s": self.sim_s,
-               "wall_s": self.wall_s, "frames": self.frames, "frames_expected": self.frames_expected,
-               "parameters": self.parameters}
+        doc = {"scenario": self.scenario, "seed": self.seed, "rigbench": __version__, "scorer": self.scorer,
+               "family": self.family, "passed": self.passed, "status": self.status, "metrics": self.metrics,
+               "criteria": self.criteria, "sim_s": self.sim_s, "wall_s": self.wall_s, "frames": self.frames,
+               "frames_expected": self.frames_expected, "parameters": self.parameters, "figures": self.figures}
         if self.error is not None:
             doc["error"], doc["traceback"] = self.error, self.traceback
         return doc
@@ -74,13 +85,15 @@ def evaluate(spec: ScenarioSpec, metrics: dict[str, float]) -> list[dict[str, An
 
 
 def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = None,
-        rerun_path: Path | None = None, parameters: dict[str, Any] | None = None) -> RunResult:
-    """Run a validated scenario. Never raises for a failure of the run itself: that becomes status 'error'."""
+        rerun_path: Path | None = None, parameters: dict[str, Any] | None = None,
+        families: FamilyRegistry = FAMILIES) -> RunResult:
+    """Run a validated scenario (from `loader.load`, with the same registry). Never raises for a failure of the run
+    itself: that becomes status 'error'."""
     seed = spec.seed if seed is None else seed
-    result = RunResult(spec.name, seed, False, "error", parameters=dict(parameters or {}))
+    result = RunResult(spec.name, seed, False, "error", scorer=spec.scorer, parameters=dict(parameters or {}))
     t0 = time.perf_counter()
     try:
-        _simulate(spec, seed, result, out_dir, rerun_path)
+        _simulate(spec, seed, result, out_dir, rerun_path, families)
         result.criteria = evaluate(spec, result.metrics)
         result.passed = all(c["passed"] for c in result.criteria)
         result.status = "passed" if result.passed else "failed"
@@ -98,50 +111,60 @@ def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = N
     return result
 
 
-def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | None,
-              rerun_path: Path | None) -> None:
+def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | None, rerun_path: Path | None,
+              families: FamilyRegistry) -> None:
+    family = families.for_scorer(spec.scorer)
+    result.family = family.name
+    spec = family.prepare(spec, seed)
     recording = None
-    config = world_config(spec)
-    root, names = compose(config)
-    persons = people_configs(spec, seed, names.cameras)
-    if persons:
-        from rigbench.sim.people import People, attach_people
-
-        attach_people(persons)(root)
-    world = World(compile_mjcf(root), names, config)
-    selecting = spec.scorer in ("camera_switch", "camera_select")
-    # Selection oracles read every camera's segmentation, true depth and clean image.
-    sensors = sensor_config(spec, segmentation=selecting or (rerun_path is not None and spec.record.segmentation))
-    if selecting:
-        sensors = replace(sensors, truth_depth=spec.scorer == "camera_switch")
-    suite = SensorSuite(world, sensors, scenario=spec.name, seed=seed)
+    built = build_world(spec, seed)
+    world, persons = built.world, built.persons
+    truth_needs = family.truth_needs(spec)
+    if rerun_path is not None and spec.record.segmentation:
+        truth_needs = truth_needs | TruthRequest(segmentation=True)
+    suite = SensorSuite(world, sensor_config(spec, truth_needs), scenario=spec.name, seed=seed)
     try:
-        people = People(world.model, world.data, persons, rng_for(spec.name, seed, "people")) if persons else None
+        calibration = suite.calibration()
+        ctx = RunContext(spec=spec, seed=seed, family=family, world=world, sensors=suite, calibration=calibration,
+                         camera_rates_hz=camera_rates(spec), ptz_cameras=tuple(world.names.ptz), persons=persons)
+        people = None
+        if persons:
+            from rigbench.sim.people import People
+
+            people = People(world.model, world.data, persons, rng_for(spec.name, seed, "people"))
         motion = Motion(spec.motion, world, waypoints_xy(spec, world) if spec.motion.kind == "waypoints" else None)
-        host = SelectionHost(spec) if spec.selection is not None else None
-        scorer = make_scorer(spec, world, suite, out_dir)
+        heads = ptz_heads(world, {name: (calibration[name].intrinsics.width_px, calibration[name].intrinsics.height_px)
+                                  for name in world.names.ptz})
+        host = family.make_host(ctx)
+        scorer = family.make_scorer(ctx)
         if rerun_path is not None:
             from rigbench.scenarios.recording import Recording  # rerun is only imported when a recording is asked for
 
-            recording = Recording(rerun_path, spec, world, suite)
+            views = family.make_record_views(ctx) if family.make_record_views is not None else None
+            recording = Recording(rerun_path, ctx, views)
         dt = world.model.opt.timestep
         steps = int(round(spec.duration_s / dt))
         control_every = max(1, int(round(1.0 / (CONTROL_RATE_HZ * dt))))
+        control_dt = control_every * dt
         for step in range(steps):
             if step % control_every == 0:
-                motion.update(world, control_every * dt)
+                # The closed loop: what the host asked for after the last observation, applied before this step.
+                commands = host.commands() if host is not None else Commands()
+                motion.update(world, control_dt, commands.wheels)
+                for name, head in heads.items():
+                    head.step(commands.ptz.get(name), control_dt)
             if people is not None:
                 people.update(world.time_s)
             obs, truth = suite.capture(step)
-            selection = host.step(obs) if host is not None else None
+            output = None
+            if host is not None and (obs.frames or obs.odometry is not None or obs.ranges):
+                output = host.step(obs)
             if truth is not None:
-                series = scorer.observe(obs, truth, selection)
+                series = scorer.observe(obs, truth, output)
                 if recording is not None:
-                    recording.log(obs, truth, series)
-                    if selection is not None:
-                        recording.log_selection(selection)
+                    recording.log(obs, truth, series, output)
             world.step()
-        metrics = scorer.finish()
+        metrics = dict(scorer.finish(Path(out_dir) if out_dir is not None else None))
         metrics.update(motion.metrics())
         expected = suite.expected(steps)
         result.frames, result.frames_expected = dict(suite.delivered), expected
@@ -149,6 +172,8 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
             (suite.delivered[k] / v for k, v in expected.items() if v > 0), default=1.0)
         result.metrics = {k: float(v) for k, v in metrics.items()}
         result.sim_s = steps * dt
+        if out_dir is not None:
+            result.figures = [name for name in family.figures if (Path(out_dir) / name).is_file()]
         if recording is not None:
             recording.log_metrics(result.metrics)
     finally:

@@ -7,10 +7,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from rigbench.scenarios.build import sensor_config, world_config
+from rigbench.scenarios.build import build_world, sensor_config
 from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.sim.seeding import rng_for
 from rigbench.sim.sensors import SensorSuite
-from rigbench.sim.world import World
 
 TILE_W, TILE_H = 320, 240
 
@@ -31,10 +31,21 @@ def _depth_tile(name: str, depth_m: np.ndarray, max_m: float = 5.0) -> np.ndarra
 
 
 def snapshot(spec: ScenarioSpec, out: Path, *, seed: int = 0, settle_s: float = 0.2, columns: int = 4) -> Path:
-    world = World.build(world_config(spec))
+    """Every camera of the scenario after `settle_s` of sim time, in the world `rigbench run` builds (its people
+    placed and scripted for this seed, the robot standing)."""
+    built = build_world(spec, seed)
+    world = built.world
     suite = SensorSuite(world, sensor_config(spec), scenario=spec.name, seed=seed)
     try:
-        world.step(int(round(settle_s / world.model.opt.timestep)))
+        people = None
+        if built.persons:
+            from rigbench.sim.people import People
+
+            people = People(world.model, world.data, built.persons, rng_for(spec.name, seed, "people"))
+        for _ in range(int(round(settle_s / world.model.opt.timestep))):
+            if people is not None:
+                people.update(world.time_s)
+            world.step()
         obs, _ = suite.capture(0)
     finally:
         suite.close()

@@ -1,6 +1,11 @@
 """The scenario file format: YAML validated with pydantic. A scenario is data.
 
-Every model forbids unknown keys, so a typo is an error naming the field, never a silent default.
+This module holds the sections every scenario has (world, rig, cameras, motion, odometry, sensors, people, criteria,
+record). A family adds its own top-level sections (camera selection: `selection`, `oracle`): `ScenarioSpec` keeps
+them unvalidated until the loader checks them with the family's models and puts the validated sections back
+(`with_sections`), so `spec.selection` is typed after loading. Every model forbids unknown keys, and the loader
+refuses a top-level key that no section of the scenario's family claims, so a typo is an error naming the field,
+never a silent default.
 """
 
 from __future__ import annotations
@@ -193,44 +198,6 @@ class PeopleSpec(_Strict):
     speed_jitter: float = Field(0.0, ge=0, lt=0.5)
 
 
-# -- camera selection: the method under test, and the oracle it is scored against -----------------------------------
-SELECTION_METHODS = {
-    "velocity_map": "rigbench.algorithms.camera_selection:VelocityMapSelector",  # paper 000
-    "feature_lifetime": "rigbench.algorithms.camera_selection:FeatureLifetimeSelector",  # paper 001
-    "keep_main": "rigbench.algorithms.camera_selection:KeepMain",
-    "most_features": "rigbench.algorithms.camera_selection:MostFeatures",
-}
-
-
-class SelectionSpec(_Strict):
-    """The camera-selection method: a registered name (SELECTION_METHODS) or an import path `pkg.module:callable`."""
-
-    method: str = "velocity_map"
-    params: dict[str, Any] = Field(default_factory=dict)
-    cameras: tuple[str, ...] | None = Field(None, description="sensor names or rig units; default: every rig unit "
-                                            "(its left camera), else every scene camera")
-    main_camera: str = "front"
-
-    @property
-    def import_path(self) -> str:
-        return SELECTION_METHODS.get(self.method, self.method)
-
-
-class OracleSpec(_Strict):
-    """How ground truth ranks the cameras (scenarios/oracle.py has the definitions)."""
-
-    v_min_px: float = Field(1.0, gt=0, description="px/frame: true image motion below this counts as static")
-    window_s: float | None = Field(None, gt=0, description="default: the method's window_s, else 2 s")
-    stride_px: int = Field(4, ge=1, le=32)
-    onset_dynamic_fraction: float = Field(0.5, gt=0, le=1)
-    lost_static_fraction: float = Field(0.3, gt=0, le=1)
-    false_window_s: float = Field(2.0, gt=0)
-    segment_s: float | None = Field(None, gt=0, description="camera_select: default the method's segment_s, else 2 s")
-    min_speed_px: float = Field(2.0, ge=0, description="camera_select: objects faster than this count as moving")
-    objects: tuple[str, ...] = ("ball", "green_box")
-    template_object: str | None = "target_brick"
-
-
 class CriterionSpec(_Strict):
     """A bound on a metric. `success` is the target; `acceptable` (looser) is what a run must meet to pass."""
 
@@ -257,7 +224,10 @@ class RecordSpec(_Strict):
     segmentation_every: int = Field(4, ge=1, description="of the logged frames, every n-th gets its segmentation")
 
 
-class ScenarioSpec(_Strict):
+class ScenarioSpec(BaseModel):
+    # Family sections arrive as extra keys (see the module docstring); everything else is strict.
+    model_config = ConfigDict(extra="allow", frozen=True)
+
     name: str
     description: str = ""
     tags: tuple[str, ...] = ()
@@ -270,11 +240,19 @@ class ScenarioSpec(_Strict):
     odometry: OdometrySpec = OdometrySpec()
     sensors: SensorsSpec = SensorsSpec()
     people: PeopleSpec = PeopleSpec()
-    selection: SelectionSpec | None = None
-    oracle: OracleSpec = OracleSpec()
-    scorer: Literal["drive", "camera_switch", "camera_select"] = "drive"
+    scorer: str = Field("drive", description="the scorer, which names the family (rigbench list --scorers)")
     criteria: tuple[CriterionSpec, ...] = ()
     record: RecordSpec = RecordSpec()
+
+    @property
+    def sections(self) -> dict[str, Any]:
+        """The family sections: validated models after loading, raw values before."""
+        return dict(self.model_extra or {})
+
+    def with_sections(self, sections: dict[str, Any]) -> "ScenarioSpec":
+        """The same spec with its family sections replaced (validated models, or None for an absent section)."""
+        values = {name: getattr(self, name) for name in type(self).model_fields}
+        return type(self).model_construct(_fields_set=set(self.model_fields_set), **values, **sections)
 
 
 def compare(actual: float, comparison: str) -> bool:

@@ -129,12 +129,6 @@ def speckle(img: Image, rng: np.random.Generator, n: int, *, radius_px: tuple[in
         cv2.circle(img, (int(rng.integers(w)), int(rng.integers(h))), int(rng.integers(*radius_px)), c, -1)
 
 
-def shade(img: Image, factor: npt.NDArray[np.float32]) -> Image:
-    """Multiply an image by a (H, W) factor map."""
-    f = factor[..., None] if img.ndim == 3 else factor
-    return to_u8(img.astype(np.float32) * f)
-
-
 def aruco(marker_id: int, side_px: int) -> Image:
     """A 4x4 ArUco marker with a white quiet zone: the high-contrast fiducial marks of paper 001's bricks."""
     dictionary = cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50)

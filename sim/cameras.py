@@ -13,7 +13,7 @@ from typing import Literal
 import numpy as np
 
 from rigbench.algorithms.types import CameraIntrinsics
-from rigbench.sim.conventions import fovy_deg_from_focal, intrinsics_from_fovy, vfov_from_hfov_deg
+from rigbench.sim.conventions import intrinsics_from_fovy, vfov_from_hfov_deg
 
 CameraKind = Literal["grey", "rgb"]
 
@@ -67,6 +67,3 @@ def look_xyaxes(yaw_deg: float, pitch_deg: float) -> tuple[float, ...]:
 def camera_from_hfov(name: str, *, width_px: int, height_px: int, hfov_deg: float, **kwargs) -> CameraSpec:
     return CameraSpec(name, width_px, height_px, vfov_from_hfov_deg(hfov_deg, width_px, height_px), **kwargs)
 
-
-def camera_from_focal(name: str, *, width_px: int, height_px: int, focal_px: float, **kwargs) -> CameraSpec:
-    return CameraSpec(name, width_px, height_px, fovy_deg_from_focal(focal_px, height_px), **kwargs)

@@ -2,9 +2,10 @@
 
 All functions are pure: they take the ideal rendered arrays and an explicit `np.random.Generator` and
 return new arrays. Depth is metres along the optical axis (z-depth), float32, 0 = invalid / no return,
-as everywhere in rigbench. Device numbers come from /work/shared/SPECS.md.
+as everywhere in rigbench. Device numbers are the datasheets' (cited on each parameter class); values marked
+est. were not confirmed by a primary source.
 
-Imports numpy, OpenCV and `algorithms.types` only.
+Imports numpy, OpenCV and `rigbench.algorithms.types` only.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ FloatImage = npt.NDArray[np.float32]
 
 @dataclass(frozen=True, slots=True)
 class StereoParams:
-    """A DJI Guidance-like stereo unit at 320 x 240 (SPECS.md)."""
+    """A DJI Guidance-like stereo unit at 320 x 240 (Guidance SDK docs; f and b from its ROS driver's calibration)."""
 
     focal_px: float = 247.0
     baseline_m: float = 0.150
@@ -50,7 +51,7 @@ class StereoParams:
 
 @dataclass(frozen=True, slots=True)
 class XtionParams:
-    """Asus Xtion Pro Live structured-light depth (SPECS.md; Nguyen, Izadi and Lovell 2012, 3DIMPVT)."""
+    """Asus Xtion Pro Live structured-light depth (ASUS spec; Nguyen, Izadi and Lovell 2012, 3DIMPVT)."""
 
     min_range_m: float = 0.8
     max_range_m: float = 3.5

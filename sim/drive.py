@@ -2,7 +2,8 @@
 
 Pure controllers: they turn commands into set-points (wheel speeds in rad/s for World.set_wheel_speeds, joint
 angles for the PTZ servos) and keep no reference to the world. The only model access is `ptz_set_zoom`, which
-writes a camera's fovy. Numbers come from sim/robot_spec.py and SPECS.md.
+writes a camera's fovy. Robot limits come from sim/robot_spec.py; the PTZ defaults are the Canon VC-C50i's
+(`PtzLimits`).
 """
 
 from __future__ import annotations
@@ -125,10 +126,6 @@ class WaypointFollower:
         self.reached = 0  # waypoints reached so far, over all laps
         self.done = False
 
-    @property
-    def target_xy(self) -> npt.NDArray[np.float64] | None:
-        return None if self.done else self.waypoints_xy[self.index]
-
     def _corner_speed(self) -> float:
         """Speed allowed on arrival at the current waypoint, from the turn the next leg needs."""
         n = len(self.waypoints_xy)
@@ -188,7 +185,8 @@ class WaypointFollower:
 
 @dataclass(frozen=True, slots=True)
 class PtzLimits:
-    """Travel, speed and zoom of a PTZ head. Defaults: Canon VC-C50i (SPECS.md, ARIA ArVCC4)."""
+    """Travel, speed and zoom of a PTZ head. Defaults: Canon VC-C50i (ARIA ArVCC4: pan +-98 deg at up to 90 deg/s,
+    tilt -30 to +88 deg at up to 70 deg/s, HFOV 45 deg wide to 1.97 deg tele)."""
 
     pan_range_deg: tuple[float, float] = (-98.0, 98.0)
     tilt_range_deg: tuple[float, float] = (-30.0, 88.0)  # positive looks up

@@ -15,7 +15,7 @@ import numpy as np
 
 from rigbench.algorithms.types import EncoderReading, OdometryReading, Pose2D
 from rigbench.sim.conventions import wrap_angle
-from rigbench.sim.robot_spec import RobotSpec
+from rigbench.sim.robot_spec import DEFAULT_TICKS_PER_WHEEL_REV, RobotSpec
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,7 +28,7 @@ class EncoderParams:
     sample rate (at 50 Hz and 0.4 m/s, 0.02 gives about 0.2 mm per metre, 1 sigma). Defaults are est.
     """
 
-    ticks_per_rev: int | None = 19150  # None: the robot's RobotSpec.ticks_per_wheel_rev
+    ticks_per_rev: int | None = DEFAULT_TICKS_PER_WHEEL_REV  # None: the robot's RobotSpec.ticks_per_wheel_rev
     scale_error_left: float = 0.004  # est.
     scale_error_right: float = -0.003  # est.
     slip_sigma: float = 0.02  # est.
@@ -41,7 +41,7 @@ class EncoderParams:
             raise ValueError(f"slip_sigma must be >= 0, got {self.slip_sigma}")
 
     @classmethod
-    def noise_off(cls, ticks_per_rev: int | None = 19150) -> "EncoderParams":
+    def noise_off(cls, ticks_per_rev: int | None = DEFAULT_TICKS_PER_WHEEL_REV) -> "EncoderParams":
         """Ideal encoders: only the tick quantisation remains."""
         return cls(ticks_per_rev=ticks_per_rev, scale_error_left=0.0, scale_error_right=0.0, slip_sigma=0.0)
 

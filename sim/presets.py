@@ -1,4 +1,4 @@
-"""Device presets for the cameras a scenario can add by name (SPECS.md numbers)."""
+"""Device presets for the cameras a scenario can add by name (datasheet numbers, cited per preset)."""
 
 from __future__ import annotations
 
@@ -25,11 +25,3 @@ def ptz_vcc50i(name: str = "ptz", *, hfov_deg: float = 45.0, rate_hz: float = 30
     """Canon VC-C50i class PTZ head, wide end of the zoom (45 deg HFOV) by default."""
     return camera_from_hfov(name, width_px=320, height_px=240, hfov_deg=hfov_deg, rate_hz=rate_hz, kind="rgb",
                             mount="ptz_mount", ptz=True)
-
-
-def world_camera(name: str, *, pos_m: tuple[float, float, float], yaw_deg: float, pitch_deg: float,
-                 width_px: int = 320, height_px: int = 240, hfov_deg: float = 60.0, rate_hz: float = 30.0,
-                 kind: str = "rgb") -> CameraSpec:
-    """A fixed surveillance camera."""
-    return camera_from_hfov(name, width_px=width_px, height_px=height_px, hfov_deg=hfov_deg, rate_hz=rate_hz,
-                            kind=kind, mount="world", pos_m=pos_m, yaw_deg=yaw_deg, pitch_deg=pitch_deg)

@@ -1,5 +1,6 @@
 """Range sensors by ray casting: the SICK LMS200 laser, the robot's sonar ring and the Guidance units' ultrasonic
-sensors (SPECS.md "Other sensors", "Robots", DJI Guidance table).
+sensors (SICK LMS200: Player and ARIA drivers; sonar rings: ARIA parameter files, in sim/robot_spec.py;
+ultrasonic: Guidance SDK docs).
 
 Rays come from the sensor sites of the robot MJCF and are cast with mujoco.mj_multiRay against the visible geom
 groups (0-2: what the cameras see), skipping every geom of the robot itself. Noise is seeded Gaussian, applied to

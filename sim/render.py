@@ -1,6 +1,7 @@
 """Headless rendering of a robot's cameras through MuJoCo's classic OpenGL renderer.
 
-`TiledRenderer` is the production path (notes/render_perf.md section 9): one GL context and one
+`TiledRenderer` is the production path (the fastest correct design measured on Mesa llvmpipe; README.md,
+"Measured on this machine"): one GL context and one
 `MjrContext` per process, every requested camera packed into one offscreen buffer, one `mjv_updateScene`
 per tick, exact per-camera frustum culling, one `mjr_readPixels` of colour and depth for all viewports,
 OpenCV / float32 post-processing. `NaiveRenderer` is the reference it is checked and benchmarked

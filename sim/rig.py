@@ -3,18 +3,22 @@
 Five stereo + ultrasonic units (front, back, left, right, down), any subset enabled. Each unit is a copy of
 robots/guidance_unit.xml attached under its own name, so its cameras are named `<robot>/rig/<unit>/left|right`
 in the compiled model and `<unit>/left|right` as sensors.
+
+Importing this module loads neither mujoco nor dm_control (scenario files name UNIT_NAMES and RigConfig; loading
+one should not pay for the simulator): only `build_rig_mjcf` imports dm_control, when it is called.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
-
-from dm_control import mjcf
+from typing import TYPE_CHECKING, Literal
 
 from rigbench.sim.assets import robot_path
 from rigbench.sim.cameras import look_xyaxes
 from rigbench.sim.conventions import fovy_deg_from_focal
+
+if TYPE_CHECKING:
+    from dm_control import mjcf
 
 DepthModel = Literal["ideal", "noisy", "stereo"]
 UNIT_NAMES = ("front", "back", "left", "right", "down")
@@ -36,7 +40,8 @@ class RigConfigError(ValueError):
 
 @dataclass(frozen=True, slots=True)
 class RigConfig:
-    """What the scenario asks of the rig. Defaults are the device's (SPECS.md)."""
+    """What the scenario asks of the rig. Defaults are the device's: DJI Guidance SDK and its ROS driver's
+    calibration (320 x 240 grey, f about 247 px, baseline 0.150 m, 20 Hz)."""
 
     units: tuple[str, ...] = ("front", "back", "left", "right")
     width_px: int = 320
@@ -77,6 +82,8 @@ class RigConfig:
 
 def build_rig_mjcf(config: RigConfig) -> mjcf.RootElement:
     """The rig as an MJCF model to attach at a robot's `rig_mount` site."""
+    from dm_control import mjcf  # here, not at module level: see the module docstring
+
     rig = mjcf.RootElement(model="rig")
     core = rig.worldbody.add("body", name="core")
     # The Guidance core: 78.5 x 53.5 x 14 mm, 64 g.

@@ -1,4 +1,4 @@
-"""Nominal numbers of the simulated robots, as the robot's own software knows them (SPECS.md "Robots").
+"""Nominal numbers of the simulated robots, as the robot's own software knows them (ARIA parameter files).
 
 The drive controller, the odometry integrator and the range sensors read these. The MJCF files in robots/ hold the
 same geometry for the physics; tests/sim/test_robots.py checks that the two agree. Values marked est. were not
@@ -55,7 +55,7 @@ class RobotSpec:
         return 2.0 * math.pi * self.wheel_radius_m / self.ticks_per_wheel_rev
 
 
-# 500 ticks per motor revolution x gear 38.3:1 (est.), before quadrature (SPECS).
+# 500 ticks per motor revolution x gear 38.3:1 (est.), before quadrature.
 DEFAULT_TICKS_PER_WHEEL_REV = 19150
 
 PIONEER_3DX = RobotSpec(

@@ -1,7 +1,7 @@
 """Visual settings chosen for simulated sensors rather than for pretty pictures.
 
-Edits a dm_control `mjcf.RootElement` before it is compiled. The settings follow the measurements in
-notes/render_perf.md section 9 (software OpenGL, Mesa llvmpipe): shadows, multisampling and reflections
+Edits a dm_control `mjcf.RootElement` before it is compiled. The settings follow rendering measurements on
+software OpenGL (Mesa llvmpipe; README.md, "Measured on this machine"): shadows, multisampling and reflections
 cost up to 20x there, and MSAA also corrupts depth read from the colour pass at object edges.
 
 Imports dm_control only; touches no physics (plane grid spacing and tessellation are rendering-only).
@@ -26,7 +26,7 @@ PLANE_GRID_M = 1.0
 def apply_sensor_visuals(
     root: mjcf.RootElement, *, keep_skybox: bool = False, make_directional: bool = False
 ) -> None:
-    """Sets the sensor visual settings on `root` in place (notes/render_perf.md section 9).
+    """Sets the sensor visual settings on `root` in place (the list below; rationale in the module docstring).
 
     * every light gets castshadow="false" (shadow maps are 5-26x per camera on llvmpipe); lights keep
       their position and direction;

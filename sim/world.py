@@ -202,12 +202,5 @@ class World:
         yaw = quat_wxyz_to_yaw(self.data.xquat[self._base_id])
         return Pose2D(float(pos[0]), float(pos[1]), yaw)
 
-    def base_speed(self) -> tuple[float, float]:
-        """True forward speed (m/s) and yaw rate (rad/s) of the base."""
-        vel = np.zeros(6)
-        # XBODY: the body frame itself (BODY would be the inertia frame, rotated to the principal axes).
-        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_XBODY, self._base_id, vel, 1)
-        return float(vel[3]), float(vel[2])
-
     def camera_id(self, sensor: str) -> int:
         return self.model.camera(self.names.cameras[sensor]).id

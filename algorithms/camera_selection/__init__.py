@@ -1,7 +1,7 @@
 """Camera selection for multi-camera rigs: paper 000's velocity map, paper 001's feature lifetime, baselines.
 
 Policies follow `SelectionPolicy` (see `base`); scenarios build them by import path with `load_policy`, e.g.
-`algorithms.camera_selection:VelocityMapSelector`.
+`rigbench.algorithms.camera_selection:VelocityMapSelector`.
 """
 
 from rigbench.algorithms.camera_selection.base import (

@@ -8,14 +8,16 @@ which camera should be the main (localisation / monitoring) view now. It never s
     step(frames) -> Selection               once per tick: camera name -> Frame; cameras absent from the mapping
                                             were not captured this tick
 
-A scenario names a policy by an import path `package.module:callable` plus a mapping of parameters, and builds
-it as `factory(**params)` (see `load_policy`). The smallest useful policy, in a user's own module:
+Camera names are sensor names: a rig unit's camera is `<unit>/left` (`front/left`), a scene or preset camera has
+its own name. A scenario names a policy by an import path `package.module:callable` (or a registered name such as
+`velocity_map`) plus a mapping of parameters; `load_policy(path, params)` builds it as `factory(**params)` and
+checks that the result is a SelectionPolicy. The smallest useful policy, in a user's own module:
 
     # mypkg/policies.py
     from rigbench.algorithms.camera_selection import Selection
 
     class PreferFront:
-        def __init__(self, preferred: str = "front") -> None:
+        def __init__(self, preferred: str = "front/left") -> None:
             self.preferred = preferred
         def reset(self, cameras, main_camera, rate_hz):
             self._main = self.preferred if self.preferred in cameras else main_camera
@@ -23,7 +25,12 @@ it as `factory(**params)` (see `load_policy`). The smallest useful policy, in a 
             stamp_s = max(f.stamp_s for f in frames.values())
             return Selection(stamp_s, self._main, blocked=False, scores={self._main: 1.0}, debug={})
 
-    # scenario: algorithm: {policy: "mypkg.policies:PreferFront", params: {preferred: "back"}}
+    # in the scenario file:
+    selection: {method: "mypkg.policies:PreferFront", params: {preferred: "back/left"}, main_camera: front}
+
+    # or by hand:
+    from rigbench.algorithms.camera_selection import load_policy
+    policy = load_policy("mypkg.policies:PreferFront", {"preferred": "back/left"})
 
 Policies may keep state between steps, but build it from frozen parameters in `reset`, so two runs with the
 same frames give the same selections.

@@ -33,7 +33,7 @@ every index build here reseeds it (cv2.setRNGSeed(flann_seed)) so the same frame
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Literal
@@ -51,6 +51,7 @@ from rigbench.algorithms.camera_selection.base import (
     read_only,
     stamp_of,
 )
+from rigbench.algorithms.timing import frames_per_window
 from rigbench.algorithms.types import Frame
 
 Mode = Literal["tracking", "identification"]
@@ -270,7 +271,7 @@ def init(params: Params, cameras: Sequence[str], main_camera: str, rate_hz: floa
     return State(
         cameras=names,
         main_camera=main_camera,
-        segment_ticks=max(1, round(rate_hz * params.segment_s)),
+        segment_ticks=frames_per_window(rate_hz, params.segment_s),
         features=MappingProxyType({name: None for name in names}),
         next_label=0,
         template=template,
@@ -347,23 +348,6 @@ def step(
                                 "segment_tick": state.segment.ticks}),
     )
     return new_state, selection
-
-
-def select_segments(
-    ticks: Iterable[Mapping[str, Frame]],
-    cameras: Sequence[str],
-    rate_hz: float,
-    params: Params,
-) -> list[SegmentSelection]:
-    """Offline, as in the paper: the SegmentSelection of every complete segment of a recorded sequence."""
-    state = init(params, cameras, cameras[0], rate_hz)
-    sift = make_sift(params)
-    segments = []
-    for frames in ticks:
-        state, selection = step(state, frames, params, sift)
-        if selection.debug["segment"] is not None:
-            segments.append(selection.debug["segment"])
-    return segments
 
 
 class FeatureLifetimeSelector:

@@ -56,13 +56,16 @@ from rigbench.algorithms.camera_selection.base import (
     read_only,
     stamp_of,
 )
+from rigbench.algorithms.timing import frames_per_window
 from rigbench.algorithms.types import Frame
 
 FlowMethod = Literal["lk", "farneback"]
 
-# V_min default, in px/frame at the paper's 18 fps with the Guidance's f = 247 px at 320 x 240 (SPECS.md):
+# V_min default, in px/frame at the paper's 18 fps with the Guidance's f = 247 px at 320 x 240 (its ROS driver's
+# calibration):
 #  - on a still, textured view with 2 grey levels of sensor noise, the 99th percentile of LK's |flow| is
-#    0.05 px (measured on scenarios/bench_algorithms.py's streams), so 1 px/frame is far above the noise floor;
+#    0.05 px (measured on the streams of scenarios/families/camera_selection/bench.py), so 1 px/frame is far
+#    above the noise floor;
 #  - a person walking at 1 m/s, 3 m away, moves 247 * 1 / 3 / 18 = 4.6 px/frame; a lateral view of a robot
 #    driving at 0.3 m/s sees texture 2 m away move 247 * 0.3 / 2 / 18 = 2.1 px/frame: both clearly moving;
 #  - a front view of the same drive sees the expansion x * v / (Z * fps) stay under 1 px/frame within
@@ -132,7 +135,7 @@ class StaticFeatures:
 
 def queue_length(rate_hz: float, params: Params) -> int:
     """NF = round(fps x seconds), at least 1."""
-    return max(1, round(rate_hz * params.window_s))
+    return frames_per_window(rate_hz, params.window_s)
 
 
 def make_detector(params: Params) -> cv2.ORB:
@@ -338,10 +341,6 @@ class VelocityMapSelector:
         if self._executor is not None:
             weakref.finalize(self, self._executor.shutdown, wait=False)
         self._state: State | None = None
-
-    @classmethod
-    def from_params(cls, params: Params, workers: int = 1) -> VelocityMapSelector:
-        return cls(workers, **{name: getattr(params, name) for name in Params.__dataclass_fields__})
 
     @property
     def state(self) -> State:

@@ -3,7 +3,8 @@ summary and JUnit XML. Nothing here imports mujoco at import time (workers set M
 
 from rigbench.scenarios.batch.execute import ENGINES, EXIT_INTERRUPTED, BatchOutcome, make_engine, run_batch
 from rigbench.scenarios.batch.plan import Plan, PlanError, PlannedRun, expand, load_suite, parse_seeds, suite_names, suite_path
-from rigbench.scenarios.batch.table import FIXED_COLUMNS, TIMING_COLUMNS, metric_stats, scenario_key
+from rigbench.scenarios.batch.contract import scenario_key
+from rigbench.scenarios.batch.table import FIXED_COLUMNS, TIMING_COLUMNS, metric_stats
 
 __all__ = ["ENGINES", "EXIT_INTERRUPTED", "FIXED_COLUMNS", "TIMING_COLUMNS", "BatchOutcome", "Plan", "PlanError",
            "PlannedRun", "expand", "load_suite", "make_engine", "metric_stats", "parse_seeds", "run_batch",

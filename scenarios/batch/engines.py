@@ -23,7 +23,8 @@ from typing import Any, Protocol
 
 from rigbench.scenarios.atomic import write_json
 from rigbench.scenarios.batch.plan import PlannedRun
-from rigbench.scenarios.batch.task import METRICS_FILE, error_document, execute_run, prepare_worker
+from rigbench.scenarios.batch.contract import METRICS_FILE
+from rigbench.scenarios.batch.task import error_document, execute_run, prepare_worker
 
 OnResult = Callable[[PlannedRun, dict[str, Any]], None]
 _STOP_GRACE_S = 2.0

@@ -23,7 +23,8 @@ from typing import Any
 from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.batch.engines import OnResult, record_error, run_dir
 from rigbench.scenarios.batch.plan import PlannedRun
-from rigbench.scenarios.batch.task import METRICS_FILE, execute_run, prepare_worker
+from rigbench.scenarios.batch.contract import METRICS_FILE
+from rigbench.scenarios.batch.task import execute_run, prepare_worker
 
 OBJECT_STORE_BYTES = 200 * 1024**2  # the default is ~30 % of RAM; run folders are kilobytes to a few MB
 

@@ -15,14 +15,11 @@ from typing import Any
 
 from rigbench.scenarios import __version__
 from rigbench.scenarios.atomic import write_bytes, write_json
+from rigbench.scenarios.batch.contract import SUMMARY_FILE, scenario_key
 from rigbench.scenarios.batch.plan import Plan, PlannedRun
 
 FIXED_COLUMNS = ("run_id", "scenario", "variant", "seed", "parameters", "status", "passed", "wall_s", "error")
 TIMING_COLUMNS = ("wall_s", "rtf")  # excluded from determinism comparisons and from baselines
-
-
-def scenario_key(scenario: str, variant: str) -> str:
-    return f"{scenario}[{variant}]" if variant else scenario
 
 
 def rows(results: Sequence[tuple[PlannedRun, dict[str, Any]]]) -> tuple[list[str], list[dict[str, Any]]]:
@@ -93,8 +90,10 @@ def summary(plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) ->
         scored = [doc for _, doc in group if doc["status"] != "error"]
         names = sorted({m for doc in scored for m in doc.get("metrics", {})})
         n_passed = sum(doc["status"] == "passed" for _, doc in group)
+        # The scorer names the family, whose MetricDefs give the gate its directions (absent for errored runs).
+        scorer = next((doc["scorer"] for _, doc in group if doc.get("scorer")), None)
         scenarios[key] = {
-            "scenario": group[0][0].scenario, "variant": group[0][0].variant, "runs": len(group),
+            "scenario": group[0][0].scenario, "variant": group[0][0].variant, "scorer": scorer, "runs": len(group),
             "passed": n_passed, "errors": sum(doc["status"] == "error" for _, doc in group),
             "pass_rate": n_passed / len(group),
             "metrics": {m: metric_stats([float(d["metrics"][m]) for d in scored if m in d.get("metrics", {})])
@@ -106,5 +105,5 @@ def summary(plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) ->
 
 def write_summary(out_dir: Path, plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) -> dict[str, Any]:
     doc = summary(plan, results)
-    write_json(Path(out_dir) / "summary.json", doc)
+    write_json(Path(out_dir) / SUMMARY_FILE, doc)
     return doc

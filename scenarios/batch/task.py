@@ -16,11 +16,9 @@ from typing import Any
 
 from rigbench.scenarios import __version__
 from rigbench.scenarios.atomic import write_json
+from rigbench.scenarios.batch.contract import METRICS_FILE
 from rigbench.scenarios.batch.plan import PlannedRun
 from rigbench.scenarios.errors import ScenarioError
-
-METRICS_FILE = "metrics.json"
-
 
 def prepare_worker(render_threads: int | None = None) -> None:
     """Called first in every worker process: headless GL unless the caller chose a backend, then the imports.

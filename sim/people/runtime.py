@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from rigbench.sim.conventions import wrap_angle
 from rigbench.sim.people import quat as Q
 from rigbench.sim.people.figure import (HAND, PARTS, RIGHT_ARM, Figure, body_name, person_of_body, pose_parts,
                                reach_lean_rad)
@@ -76,10 +77,6 @@ class _Carried:
 def _ramp(value: float, target: float, dt_s: float, ramp_s: float) -> float:
     step = dt_s / ramp_s
     return min(target, value + step) if target > value else max(target, value - step)
-
-
-def _wrap(angle_rad: float) -> float:
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def _gait(speed_m_s: float, fig: Figure) -> tuple[float, float, float]:
@@ -191,10 +188,10 @@ class _Actor:
             t_end, arrived = self._walk_towards(self.target, a.speed_m_s, t, t1)
             return t_end, arrived
         if isinstance(a, Turn):
-            delta = _wrap(self.turn_to - self.yaw)
+            delta = wrap_angle(self.turn_to - self.yaw)
             rate = math.radians(a.rate_deg_s)
             t_end = min(t1, t + abs(delta) / rate)
-            self.yaw = _wrap(self.yaw + math.copysign(min(abs(delta), rate * (t_end - t)), delta))
+            self.yaw = wrap_angle(self.yaw + math.copysign(min(abs(delta), rate * (t_end - t)), delta))
             self._ramps(t_end - t, gait=0.0)
             return t_end, t + abs(delta) / rate <= t1 + EPS_S
         if isinstance(a, Loiter):
@@ -233,8 +230,8 @@ class _Actor:
             else:
                 self.x, self.y = self.x + dx / dist * travel, self.y + dy / dist * travel
             self.phase = (self.phase + math.pi * travel / self.step_m) % (2.0 * math.pi)
-            delta = _wrap(math.atan2(dy, dx) - self.yaw)
-            self.yaw = _wrap(self.yaw + math.copysign(min(abs(delta), WALK_TURN_RATE_RAD_S * dt), delta))
+            delta = wrap_angle(math.atan2(dy, dx) - self.yaw)
+            self.yaw = wrap_angle(self.yaw + math.copysign(min(abs(delta), WALK_TURN_RATE_RAD_S * dt), delta))
         self.speed = 0.0 if arrived else speed
         self._ramps(dt, gait=1.0)
         return t_end, arrived

@@ -39,7 +39,7 @@ def frames_at(index: int, images: dict[str, np.ndarray]) -> dict[str, Frame]:
 class PreferFront:
     """The example of base.py's docstring, verbatim in behaviour."""
 
-    def __init__(self, preferred: str = "front") -> None:
+    def __init__(self, preferred: str = "front/left") -> None:
         self.preferred = preferred
 
     def reset(self, cameras, main_camera, rate_hz):

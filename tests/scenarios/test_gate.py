@@ -24,6 +24,8 @@ from typer.testing import CliRunner
 
 from rigbench.scenarios import __version__
 from rigbench.scenarios.cli_gate import register
+from rigbench.scenarios.families import FAMILIES, FamilyRegistry
+from rigbench.scenarios.families.base import Family, MetricDef
 from rigbench.scenarios.gate import ABS_FLOOR, REL_FLOOR, check, load_baseline, load_summary, make_baseline, tolerance_for
 
 FIXED_COLUMNS = ["run_id", "scenario", "variant", "seed", "parameters", "status", "passed", "wall_s", "error"]
@@ -33,9 +35,11 @@ FIXED_COLUMNS = ["run_id", "scenario", "variant", "seed", "parameters", "status"
 
 
 def run_doc(scenario: str, seed: int, metrics: dict[str, float], *, status: str = "passed",
-            criteria: Sequence[dict[str, Any]] = (), error: str | None = None) -> dict[str, Any]:
-    """A metrics.json document in the runner's schema (DESIGN.md)."""
-    doc = {"scenario": scenario, "seed": seed, "rigbench": __version__, "passed": status == "passed",
+            criteria: Sequence[dict[str, Any]] = (), error: str | None = None,
+            scorer: str | None = None) -> dict[str, Any]:
+    """A metrics.json document in the runner's schema; the scorer defaults to the scenario's group name."""
+    doc = {"scenario": scenario, "seed": seed, "rigbench": __version__, "scorer": scorer or scenario.split("/")[0],
+           "passed": status == "passed",
            "status": status, "metrics": dict(metrics), "criteria": list(criteria), "sim_s": 1.0, "wall_s": 0.5,
            "frames": {}, "frames_expected": {}, "parameters": {}}
     if error is not None:
@@ -84,7 +88,8 @@ def write_batch(batch_dir: Path, docs: Sequence[dict[str, Any]], *, suite: str |
         names = sorted({m for d in scored for m in d["metrics"]})
         passed = sum(d["passed"] for d, _ in members)
         scenarios[key] = {
-            "scenario": members[0][0]["scenario"], "variant": members[0][1], "runs": len(members), "passed": passed,
+            "scenario": members[0][0]["scenario"], "variant": members[0][1], "scorer": members[0][0].get("scorer"),
+            "runs": len(members), "passed": passed,
             "errors": sum(d["status"] == "error" for d, _ in members), "pass_rate": passed / len(members),
             "metrics": {m: _stats([d["metrics"][m] for d in scored if m in d["metrics"]]) for m in names}}
     summary = {"suite": suite, "rigbench": __version__, "runs": len(docs),
@@ -97,7 +102,7 @@ def write_batch(batch_dir: Path, docs: Sequence[dict[str, Any]], *, suite: str |
 
 def drive_docs(*, ate_m: Sequence[float] = (0.10, 0.12, 0.14), seeds: Sequence[int] = (0, 1, 2),
                status: Sequence[str] | None = None) -> list[dict[str, Any]]:
-    """Three office_loop runs: a spread metric, an exact one, a metric only the name table knows, an unknown one."""
+    """Three office_loop runs: a spread metric, an exact one, an undeclared one, a timing one."""
     out = []
     for i, seed in enumerate(seeds):
         st = status[i] if status else "passed"
@@ -113,7 +118,7 @@ def drive_docs(*, ate_m: Sequence[float] = (0.10, 0.12, 0.14), seeds: Sequence[i
 
 
 def switch_docs() -> list[dict[str, Any]]:
-    """A scenario no suite file defines: directions come from the criteria its runs recorded."""
+    """A scenario no suite file defines, with a criterion that points the other way than the metric's MetricDef."""
     crit = [{"name": "switch_latency_s", "metric": "switch_latency_s", "success": ">= 9", "acceptable": None,
              "actual": 1.0, "level": "failed", "passed": False}]
     return [run_doc("camera_switch/fixture_only", s, {"switch_latency_s": 1.0 + 0.1 * s, "false_switches": 0.0},
@@ -163,22 +168,39 @@ def test_baseline_holds_means_spread_tolerances_and_directions(batch: Path, tmp_
     # odom_ate_m over seeds 0.10, 0.12, 0.14: mean 0.12, std 0.02 -> tolerance 3 * 0.02 = 0.06.
     assert drive["odom_ate_m"]["expected"] == pytest.approx(0.12)
     assert drive["odom_ate_m"]["tolerance"] == pytest.approx(0.06)
-    assert drive["odom_ate_m"]["worse"] == "higher"  # office_loop.yaml: success "<= 0.6"
-    assert drive["path_length_m"]["worse"] == "lower"  # office_loop.yaml: success ">= 20"
+    assert drive["odom_ate_m"]["worse"] == "higher"  # the drive family's MetricDef
+    assert drive["path_length_m"]["worse"] == "lower"  # the robot did not drive its route
     assert drive["frames_ratio_min"] == {"expected": 1.0, "tolerance": pytest.approx(REL_FLOOR), "worse": "lower"}
     assert drive["path_length_m"]["tolerance"] == ABS_FLOOR  # identical over seeds and zero: the absolute floor
-    assert drive["odom_ate_aligned_m"]["worse"] == "higher"  # no criterion: the name table
-    assert drive["mystery_count"]["worse"] == "both"  # nothing known about it
+    assert drive["odom_ate_aligned_m"]["worse"] == "higher"
+    assert drive["mystery_count"]["worse"] == "both"  # no family declares it
     assert drive["pass_rate"] == {"expected": 1.0, "tolerance": ABS_FLOOR, "worse": "lower"}  # any lost pass fails
     switch = doc["scenarios"]["camera_switch/fixture_only"]
-    assert switch["switch_latency_s"]["worse"] == "lower"  # the runs' recorded criterion (">= 9") beats the name
-    assert switch["false_switches"]["worse"] == "higher"  # name table
+    # The MetricDef is the one source of directions: a criterion written the other way (">= 9") does not flip it.
+    assert switch["switch_latency_s"]["worse"] == "higher"
+    assert switch["false_switches"]["worse"] == "higher"
     assert switch["pass_rate"]["expected"] == 0.0
 
 
-def test_baseline_criteria_lookup_is_injectable(batch: Path) -> None:
-    draft = make_baseline(batch, criteria_of=lambda name: {"odom_ate_m": ">= 0"} if name.startswith("drive") else None)
+def test_baseline_directions_come_from_the_registry_it_is_given(batch: Path) -> None:
+    toy = Family("toy", scorers={"drive": (MetricDef("odom_ate_m", "lower", "m", "toy: reversed on purpose"),)},
+                 make_scorer=lambda ctx: None)
+    draft = make_baseline(batch, families=FamilyRegistry([toy]))
     assert draft.doc["scenarios"]["drive/office_loop"]["odom_ate_m"]["worse"] == "lower"
+
+
+def test_every_committed_baseline_direction_is_its_metric_definition() -> None:
+    """The committed smoke baseline and the families' MetricDefs say the same thing about every metric."""
+    doc = json.loads((Path(__file__).resolve().parents[2] / "scenarios" / "baselines" / "smoke.json").read_text())
+    for key, metrics in doc["scenarios"].items():
+        scorer = key.split("/", 1)[0]  # the smoke scenarios' groups are named after their scorers
+        for metric, entry in metrics.items():
+            if metric == "pass_rate":
+                continue
+            definition = FAMILIES.metric(scorer, metric)
+            assert definition is not None, f"{key}: {metric} has no MetricDef"
+            assert definition.worse == entry["worse"], f"{key}: {metric}: MetricDef {definition.worse}, " \
+                f"baseline {entry['worse']}"
 
 
 def test_a_metric_that_is_nan_for_every_seed_is_left_out_and_said(tmp_path: Path) -> None:

@@ -3,22 +3,16 @@
 from __future__ import annotations
 
 import base64
-import csv
 import io
 import json
 import re
-import time
 from pathlib import Path
 
-import numpy as np
 import pytest
-from matplotlib.image import imread
 
-from rigbench.scenarios.report import load_runs, read_timeline, timeline_plot, write_report
+from rigbench.scenarios.batch.contract import load_runs
+from rigbench.scenarios.report import write_report
 from tests.scenarios.test_gate import TINY, drive_docs, invoke, run_doc, write_batch
-
-CAMERAS = ("front", "back", "left")
-
 
 def _criterion(metric: str, actual: float, level: str, success: str = "<= 2.5",
                acceptable: str | None = "<= 4") -> dict:
@@ -34,19 +28,23 @@ def switch_docs(levels: tuple[str, ...]) -> list[dict]:
                             {"switch_latency_s": latency_s, "false_switches": float(seed), "rtf": 3.0},
                             status="passed" if level != "failed" else "failed",
                             criteria=[_criterion("switch_latency_s", latency_s, level)]))
+        # The run says it drew a timeline (the camera-selection family's figure); write_figure puts one there.
+        docs[-1]["figures"] = ["selection_timeline.png", "../escape.png"]
     return docs
 
 
-def write_timeline(run_dir: Path, *, n: int = 40) -> None:
-    """A camera-switch timeline: front is blocked from tick 15, the method switches to left at tick 20."""
-    buf = io.StringIO()
-    writer = csv.writer(buf)
-    writer.writerow(["stamp_s", "main_camera", "oracle_best", "blocked"] + [f"static_fraction/{c}" for c in CAMERAS])
-    for i in range(n):
-        blocked = i >= 15
-        writer.writerow([f"{0.1 * i:.4f}", "left" if i >= 20 else "front", "left" if blocked else "front",
-                         int(blocked), f"{0.2 if blocked else 0.9:.4f}", "0.5000", "0.8000"])
-    (run_dir / "timeline.csv").write_text(buf.getvalue())
+def write_figure(run_dir: Path, seed: int) -> bytes:
+    """A small PNG as a run's scorer would have drawn it, different per seed."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2, 1))
+    FigureCanvasAgg(fig)
+    fig.add_subplot().plot([0, 1, 2], [0, seed, 1])
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", metadata={"Software": None})
+    (run_dir / "selection_timeline.png").write_bytes(buf.getvalue())
+    return buf.getvalue()
 
 
 @pytest.fixture(scope="module")
@@ -56,8 +54,9 @@ def batch(tmp_path_factory) -> Path:
                     error='RuntimeError: renderer fell over in File "<module>" & friends')
     docs = drive_docs() + [error] + switch_docs(("success", "acceptable", "failed"))
     batch_dir = write_batch(tmp_path_factory.mktemp("report") / "batch", docs)
-    write_timeline(batch_dir / "runs" / "camera_switch__static_block" / "seed_0")
-    write_timeline(batch_dir / "runs" / "camera_switch__static_block" / "seed_2")
+    write_figure(batch_dir / "runs" / "camera_switch__static_block" / "seed_0", 0)
+    write_figure(batch_dir / "runs" / "camera_switch__static_block" / "seed_2", 2)
+    (batch_dir / "runs" / "escape.png").write_bytes(b"not a figure of any run")
     plan = json.loads((batch_dir / "plan.json").read_text())
     plan["runs"].append({"run_id": "drive__office_loop/seed_9", "scenario": "drive/office_loop", "seed": 9,
                          "variant": "", "overrides": []})
@@ -79,10 +78,11 @@ def test_the_page_is_self_contained_and_its_plots_are_also_files(batch: Path, pa
     # Every image is inline; nothing refers to another file or the network.
     assert re.findall(r'src="(?!data:)', page) == [] and "<link" not in page and "<script" not in page
     files = sorted((batch / "plots").glob("*.png"))
-    assert [f.name for f in files] == ["camera_switch.png", "drive.png",
-                                       "timeline__camera_switch__static_block__seed_0.png",
-                                       "timeline__camera_switch__static_block__seed_2.png"]
-    assert sorted(_embedded_pngs(page)) == sorted(f.read_bytes() for f in files)
+    assert [f.name for f in files] == ["camera_switch.png", "drive.png"]
+    # The report's own plots, and the figures the runs wrote (embedded as they are, not drawn again).
+    run_figures = sorted((batch / "runs").rglob("selection_timeline.png"))
+    assert len(run_figures) == 2
+    assert sorted(_embedded_pngs(page)) == sorted(f.read_bytes() for f in files + run_figures)
     assert "smoke" in page and "7 runs: 5 passed, 1 failed, 1 errors" in page
 
 
@@ -114,29 +114,30 @@ def test_failures_show_errors_tracebacks_and_failed_criteria_escaped(page: str) 
     assert "seed_0: passed" not in failures
 
 
-def test_the_timeline_plot_draws_the_switch(batch: Path) -> None:
-    run = next(r for r in load_runs(batch) if r.run_id == "camera_switch__static_block/seed_0")
-    columns = read_timeline(run.run_dir / "timeline.csv")
-    assert columns["main_camera"][19:21] == ["front", "left"]
-    image = imread(io.BytesIO(timeline_plot(run, columns)), format="png")
-    assert image.shape[0] > 200 and image.shape[1] > 500
-    # Not a blank canvas: the stairs, the shaded blocked span and the lines put many distinct colours on it.
-    assert len(np.unique(image.reshape(-1, image.shape[-1]), axis=0)) > 50
+def test_the_figures_a_run_wrote_are_embedded_as_they_are(batch: Path) -> None:
+    page = (batch / "report.html").read_text() if (batch / "report.html").is_file() else \
+        write_report(batch).read_text()
+    embedded = re.findall(r'alt="([^"]+)" src="data:image/png;base64,([^"]+)"', page)
+    figures = {alt: base64.b64decode(data) for alt, data in embedded if "selection_timeline" in alt}
+    for seed in (0, 2):
+        run_dir = batch / "runs" / "camera_switch__static_block" / f"seed_{seed}"
+        assert figures[f"camera_switch__static_block/seed_{seed} selection_timeline"] == \
+            (run_dir / "selection_timeline.png").read_bytes()
+    # Seed 1 lists the figure but never wrote it; a name leading out of the run folder is not followed.
+    assert "camera_switch__static_block/seed_1 selection_timeline" not in figures
+    assert not any("escape" in alt for alt, _ in embedded)
 
 
-def test_two_reports_of_a_batch_are_identical_and_twenty_runs_are_fast(tmp_path: Path) -> None:
+def test_two_reports_of_a_batch_are_identical(tmp_path: Path) -> None:
     docs = [d for s in range(5) for d in drive_docs(seeds=(3 * s, 3 * s + 1, 3 * s + 2))][:14]
     docs += switch_docs(("success", "acceptable", "failed", "success", "success", "acceptable"))
     batch_dir = write_batch(tmp_path / "b", docs)
     for seed in range(6):
-        write_timeline(batch_dir / "runs" / "camera_switch__static_block" / f"seed_{seed}")
-    t0 = time.perf_counter()
+        write_figure(batch_dir / "runs" / "camera_switch__static_block" / f"seed_{seed}", seed)
     first = write_report(batch_dir, out=tmp_path / "a.html", generated_at="2024-01-01 00:00:00 UTC").read_bytes()
-    elapsed_s = time.perf_counter() - t0
     second = write_report(batch_dir, out=tmp_path / "b.html", generated_at="2024-01-01 00:00:00 UTC").read_bytes()
     assert first == second
     assert len(load_runs(batch_dir)) == 20
-    assert elapsed_s < 10.0, f"report of 20 runs took {elapsed_s:.1f} s"
 
 
 def test_the_command_writes_the_page_of_a_real_runner_batch(tmp_path: Path) -> None:

@@ -12,7 +12,7 @@ import rigbench.sim.world as sim_world
 from rigbench.algorithms.types import EncoderReading, Pose2D
 from rigbench.sim.drive import DriveController
 from rigbench.sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
-from rigbench.sim.robot_spec import PIONEER_3DX, ROBOT_SPECS
+from rigbench.sim.robot_spec import DEFAULT_TICKS_PER_WHEEL_REV, PIONEER_3DX, ROBOT_SPECS
 from rigbench.sim.world import World, WorldConfig
 
 FLAT = Path(__file__).parent / "assets" / "flat.xml"
@@ -90,7 +90,8 @@ def test_arc_integration_is_exact_whatever_the_sample_rate(samples: int) -> None
 def test_ideal_encoders_count_whole_ticks_of_the_true_rotation() -> None:
     enc = WheelEncoders(PIONEER_3DX, EncoderParams.noise_off(), np.random.default_rng(0))
     r = enc.read(0.1, 2 * math.pi * 1.5, -2 * math.pi * 0.25 - 1e-9)
-    assert (r.left_ticks, r.right_ticks) == (int(1.5 * 19150), math.floor(-0.25 * 19150 - 1e-9 * 19150 / (2 * math.pi)))
+    ticks = DEFAULT_TICKS_PER_WHEEL_REV
+    assert (r.left_ticks, r.right_ticks) == (int(1.5 * ticks), math.floor(-0.25 * ticks - 1e-9 * ticks / (2 * math.pi)))
     assert r.stamp_s == 0.1
 
 

@@ -1,4 +1,4 @@
-"""The robot MJCF files: they compose into a world, agree with sim/robot_spec.py and SPECS.md, and rest stably."""
+"""The robot MJCF files: they compose into a world, agree with sim/robot_spec.py, and rest stably."""
 
 from __future__ import annotations
 
@@ -67,7 +67,7 @@ def test_mass_and_body_size_follow_specs(robot: str) -> None:
         corners.append(world_pts @ T_base_world[:3, :3].T + T_base_world[:3, 3])
     pts = np.concatenate(corners)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    # 1 mm: the tolerance of the SPECS numbers themselves.
+    # 1 mm: the tolerance of the published (mm) numbers themselves.
     np.testing.assert_allclose(hi[0] - lo[0], spec.body_length_m, atol=1e-3)
     np.testing.assert_allclose(hi[1] - lo[1], spec.body_width_m, atol=1e-3)
     np.testing.assert_allclose(hi[2], spec.body_height_m, atol=1e-3)

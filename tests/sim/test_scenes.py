@@ -35,7 +35,7 @@ REQUIRED_SITES = {
 }
 FREE_BODIES = {"hrc_cell": ("ball", "green_box", "target_brick")}
 
-# PatrolBot footprint (SPECS.md) and the clearances the brief asks of the office loop.
+# PatrolBot footprint (sim/robot_spec.py) and the clearances the brief asks of the office loop.
 ROBOT_LENGTH_M, ROBOT_WIDTH_M = 0.51, 0.48
 LOOP_CLEARANCE_M = 0.35
 PASSAGE_WIDTH_M = 0.88  # paper 004

@@ -8,19 +8,21 @@ import cv2
 import numpy as np
 import pytest
 
-from rigbench.scenarios.oracle import (
+from rigbench.algorithms.timing import frames_per_window as window_frames
+from rigbench.scenarios.families.camera_selection.oracle_localisation import (
     LocalisationParams,
-    SegmentOracle,
     WindowedOracle,
     grid_pixels,
-    identification_score,
     localisation_score,
-    object_image_speed_px,
     relative_motion,
     texture_mask,
-    tracking_score,
     true_image_motion_px,
-    window_frames,
+)
+from rigbench.scenarios.families.camera_selection.oracle_segments import (
+    SegmentOracle,
+    identification_score,
+    object_image_speed_px,
+    tracking_score,
 )
 
 H, W = 48, 64

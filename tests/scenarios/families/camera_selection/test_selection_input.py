@@ -12,7 +12,8 @@ import yaml
 
 from rigbench.scenarios.errors import ScenarioError
 from rigbench.scenarios.loader import SUITES_DIR, load
-from rigbench.scenarios.selection import resolve_camera, selection_cameras
+from rigbench.scenarios.cameras import resolve_camera
+from rigbench.scenarios.families.camera_selection.task import selection_cameras
 
 STATIC = yaml.safe_load((SUITES_DIR / "camera_switch" / "static_block.yaml").read_text())
 HRC = yaml.safe_load((SUITES_DIR / "camera_select" / "hrc_testbed.yaml").read_text())

@@ -2,7 +2,7 @@
 
 Pure functions over per-frame series aligned on the method's frame ticks (no scorer state here; the switching
 scorer collects the series and calls these at the end of a run). The oracle rankings come from
-`scenarios.oracle`; the visibility fractions from `sim.ground_truth.CameraVisibility`.
+`oracle_localisation`; the visibility fractions from `sim.ground_truth.CameraVisibility`.
 
 Definitions (T frames, stamps t_0 < ... < t_{T-1}; main_k = the method's main camera after frame k's decision,
 main_{-1} = initial_main):
@@ -32,13 +32,41 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-SWITCH_METRICS = frozenset({
-    "occluded", "occlusion_onset_s", "switched", "switch_latency_s", "chose_oracle_best", "chose_oracle_top2",
-    "switched_to_index", "switches", "false_switches", "lost_fraction", "oracle_agreement",
-})
-SEGMENT_METRICS = frozenset({
-    "top1_agreement", "top2_agreement", "second_best_fraction", "segments", "top1_count", "second_best_count",
-})
+from rigbench.scenarios.families.base import MetricDef
+
+# camera_switch (paper 000): the definitions are in the module docstring.
+SWITCH_METRICS: tuple[MetricDef, ...] = (
+    MetricDef("occluded", "both", "1", "1 when something moving covered the initial main view"),
+    MetricDef("occlusion_onset_s", "both", "s", "when the occlusion began (-1: never)"),
+    MetricDef("switched", "lower", "1", "1 when the method switched after the onset"),
+    MetricDef("switch_latency_s", "higher", "s", "from the onset to the switch (the rest of the run if none)"),
+    MetricDef("chose_oracle_best", "lower", "1", "the camera switched to is the oracle's best of the others"),
+    MetricDef("chose_oracle_top2", "lower", "1", "the camera switched to is among the oracle's best two others"),
+    MetricDef("switched_to_index", "both", "1", "rig index of the camera switched to (-1: none)"),
+    MetricDef("switches", "both", "1", "changes of the main camera over the run"),
+    MetricDef("false_switches", "higher", "1", "switches away from a view that was not occluded"),
+    MetricDef("lost_fraction", "higher", "1", "frames on a view without static world while another had some"),
+    MetricDef("oracle_agreement", "lower", "1", "frames whose main camera is the oracle's best"),
+    MetricDef("oracle_best_index", "both", "1", "rig index of the oracle's best other camera at the end of the run"),
+)
+# Per-segment agreement of a ranking with the oracle's (segment_agreement below).
+_AGREEMENT = (
+    ("top1_agreement", "lower", "segments whose first camera is the oracle's first"),
+    ("top2_agreement", "lower", "segments whose first camera is among the oracle's first two"),
+    ("second_best_fraction", "both", "segments whose first camera is the oracle's second"),
+    ("top1_count", "both", "count of top1 segments"),
+    ("second_best_count", "both", "count of second-best segments"),
+)
+# camera_select (paper 001): tracking and identification, per 2 s segment.
+SELECT_METRICS: tuple[MetricDef, ...] = (
+    MetricDef("segments", "lower", "1", "complete segments of the run"),
+    MetricDef("segments_scored", "both", "1", "segments where the tracking oracle saw something of interest"),
+    MetricDef("identification_segments_scored", "lower", "1", "segments where some camera saw the template object"),
+    *(MetricDef(name, worse, "1", f"tracking: {doc}") for name, worse, doc in _AGREEMENT),
+    *(MetricDef(f"identification_{name}", worse, "1", f"identification: {doc}") for name, worse, doc in _AGREEMENT),
+)
+# What switch_metrics() returns; the scorer adds oracle_best_index.
+SWITCH_METRIC_NAMES = frozenset(m.name for m in SWITCH_METRICS) - {"oracle_best_index"}
 
 # Stamps are float seconds from a fixed-step clock; a window edge that falls on a frame keeps that frame.
 _STAMP_EPS_S = 1e-9

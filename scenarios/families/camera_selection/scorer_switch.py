@@ -1,9 +1,9 @@
 """Scoring of camera switching under occlusion (paper 000): the method's main camera against the oracle's.
 
 At every tick where the selection cameras were captured, the scorer records what the method decided and what ground
-truth says: each camera's localisation score (scenarios/oracle.py: visible, textured, static world whose true image
+truth says: each camera's localisation score (oracle_localisation.py: visible, textured, static world whose true image
 motion stays below V_min), averaged by a WindowedOracle over the method's own time window, and each camera's
-visibility. `finish` turns the series into the metrics of scenarios/scoring/switching.py and writes the timeline
+visibility. `finish` turns the series into the metrics of metrics.py and writes the timeline
 (CSV) and the paper's plots next to metrics.json.
 """
 
@@ -18,25 +18,26 @@ import numpy as np
 from rigbench.algorithms.camera_selection import Selection
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.atomic import write_bytes
-from rigbench.scenarios.oracle import LocalisationParams, WindowedOracle, localisation_score
-from rigbench.scenarios.scoring.switching import SwitchTimeline, switch_metrics
-from rigbench.scenarios.selection import resolve_camera, selection_cameras, selection_rate_hz, window_s
-from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.scenarios.context import RunContext
+from rigbench.scenarios.families.camera_selection.metrics import SwitchTimeline, switch_metrics
+from rigbench.scenarios.families.camera_selection.oracle_localisation import (
+    LocalisationParams,
+    WindowedOracle,
+    localisation_score,
+)
+from rigbench.scenarios.families.camera_selection.task import selection_cameras, selection_rate_hz, window_s
 from rigbench.sim.ground_truth import Truth
-from rigbench.sim.sensors import SensorSuite
-from rigbench.sim.world import World
+
 
 class CameraSwitchScorer:
-    def __init__(self, spec: ScenarioSpec, world: World, suite: SensorSuite, out_dir: Path | None) -> None:
+    def __init__(self, ctx: RunContext) -> None:
+        spec = ctx.spec
         self.spec = spec
-        self.out_dir = Path(out_dir) if out_dir is not None else None
         self.cameras = selection_cameras(spec)
-        self.initial_main = resolve_camera(spec, spec.selection.main_camera)
-        rate_hz = selection_rate_hz(spec)
-        self.window_frames = max(1, int(round(rate_hz * window_s(spec))))
+        self.initial_main = ctx.resolve_camera(spec.selection.main_camera)
+        self.window_frames = ctx.frames_per_window(selection_rate_hz(spec), window_s(spec))
         self.oracle = WindowedOracle(self.cameras, self.window_frames)
-        calibration = suite.calibration()
-        self.K = {c: calibration[c].intrinsics.K for c in self.cameras}
+        self.K = {c: ctx.calibration[c].intrinsics.K for c in self.cameras}
         self._params = LocalisationParams(stride_px=spec.oracle.stride_px)
         self._T_prev: dict[str, np.ndarray] = {}
         self._main = self.initial_main
@@ -94,7 +95,7 @@ class CameraSwitchScorer:
             dynamic_fraction={c: np.asarray(v) for c, v in self.dynamic_fraction.items()},
             initial_main=self.initial_main, cameras=self.cameras)
 
-    def finish(self) -> dict[str, float]:
+    def finish(self, out_dir: Path | None = None) -> dict[str, float]:
         if len(self.stamps_s) < 2:
             raise RuntimeError("the camera-switch scorer saw fewer than two selection ticks")
         o = self.spec.oracle
@@ -105,12 +106,12 @@ class CameraSwitchScorer:
                                     + (self.main_after[0] != self.initial_main))
         # Which camera the oracle would take at the end of the run (the stop variant reports it beside the method's).
         metrics["oracle_best_index"] = float(self.cameras.index(self.ranking_excl_main[-1][0]))
-        if self.out_dir is not None:
-            self._write_outputs(timeline)
+        if out_dir is not None:
+            self._write_outputs(Path(out_dir), timeline)
         return metrics
 
-    def _write_outputs(self, timeline: SwitchTimeline) -> None:
-        from rigbench.scenarios import plots
+    def _write_outputs(self, out_dir: Path, timeline: SwitchTimeline) -> None:
+        from rigbench.scenarios.families.camera_selection import plots
 
         buf = io.StringIO()
         writer = csv.writer(buf)
@@ -124,11 +125,11 @@ class CameraSwitchScorer:
                             + [f"{self.static_fraction[c][i]:.4f}" for c in self.cameras]
                             + [f"{self.dynamic_fraction[c][i]:.4f}" for c in self.cameras]
                             + [f"{self.oracle_score[c][i]:.5f}" for c in self.cameras])
-        write_bytes(self.out_dir / "timeline.csv", buf.getvalue().encode())
-        plots.plot_selection_timeline(timeline, self.out_dir / "selection_timeline.png")
+        write_bytes(out_dir / "timeline.csv", buf.getvalue().encode())
+        plots.plot_selection_timeline(timeline, out_dir / "selection_timeline.png")
         if self.hist_stamps_s:
             switch_stamps = [t for t, a, b in zip(self.stamps_s[1:], self.main_after[:-1], self.main_after[1:])
                              if a != b]
             plots.plot_histograms_over_time(np.asarray(self.hist_stamps_s),
                                             {c: np.stack(v) for c, v in self.histograms.items()},
-                                            switch_stamps, self.out_dir / "histograms.png")
+                                            switch_stamps, out_dir / "histograms.png")

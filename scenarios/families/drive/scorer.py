@@ -1,33 +1,29 @@
-"""Scoring of driving scenarios: raw odometry against the true trajectory, and sensor delivery."""
+"""Scoring of driving scenarios: raw odometry against the true trajectory."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 from rigbench.algorithms.types import Observation
-from rigbench.scenarios.scoring.trajectory import ate_translation_rmse_m, path_length_m
+from rigbench.scenarios.families.common.trajectory import ate_translation_rmse_m, path_length_m
 from rigbench.sim.conventions import wrap_angle
+from rigbench.scenarios.context import RunContext
 from rigbench.sim.ground_truth import Truth
-
-DRIVE_METRICS = frozenset({
-    "odom_endpoint_drift_m", "odom_ate_m", "odom_ate_aligned_m", "odom_heading_drift_deg", "odom_drift_percent",
-    "path_length_m", "frames_ratio_min", "rtf", "waypoints_reached", "route_completed",
-})
-
 
 class DriveScorer:
     """Collects the odometry and the true base pose at every odometry sample."""
 
-    def __init__(self) -> None:
+    def __init__(self, ctx: RunContext | None = None) -> None:
         self.stamps_s: list[float] = []
         self.T_true: list[np.ndarray] = []
         self.T_odom: list[np.ndarray] = []
         self.heading_true: list[float] = []
         self.heading_odom: list[float] = []
 
-    def observe(self, obs: Observation, truth: Truth, selection: object = None) -> dict[str, float]:
+    def observe(self, obs: Observation, truth: Truth, output: object = None) -> dict[str, float]:
         """Per-tick series (for the recording): the current odometry error."""
         if obs.odometry is None or truth.T_world_base is None:
             return {}
@@ -39,7 +35,7 @@ class DriveScorer:
         err = float(np.linalg.norm(self.T_odom[-1][:2, 3] - self.T_true[-1][:2, 3]))
         return {"odom_error_m": err}
 
-    def finish(self) -> dict[str, float]:
+    def finish(self, out_dir: Path | None = None) -> dict[str, float]:
         if len(self.stamps_s) < 2:
             raise RuntimeError("the drive scorer saw fewer than two odometry samples")
         drift = float(np.linalg.norm(self.T_odom[-1][:2, 3] - self.T_true[-1][:2, 3]))

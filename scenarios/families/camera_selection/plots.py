@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from rigbench.scenarios.atomic import write_bytes
-from rigbench.scenarios.scoring.switching import SwitchTimeline, occlusion_onset_s
+from rigbench.scenarios.families.camera_selection.metrics import SwitchTimeline, occlusion_onset_s
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

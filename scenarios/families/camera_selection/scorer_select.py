@@ -4,7 +4,7 @@ fixed cameras against the oracle's, for tracking and for identification.
 Tracking oracle: the camera that sees most of the objects of interest (spec.oracle.objects: free bodies such as the
 ball and the green box, or a person such as person.operator) while they move faster than min_speed_px in its image.
 Identification oracle: the camera that sees most of the template object (spec.oracle.template_object). Both are
-averaged per segment by a SegmentOracle with the method's own segment length (scenarios/oracle.py).
+averaged per segment by a SegmentOracle with the method's own segment length (oracle_segments.py).
 """
 
 from __future__ import annotations
@@ -18,12 +18,16 @@ import numpy as np
 from rigbench.algorithms.camera_selection import SegmentSelection, Selection
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.atomic import write_bytes
-from rigbench.scenarios.oracle import SegmentOracle, identification_score, object_image_speed_px, tracking_score
-from rigbench.scenarios.scoring.switching import segment_agreement
-from rigbench.scenarios.selection import segment_s, selection_cameras, selection_rate_hz
-from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.scenarios.context import RunContext
+from rigbench.scenarios.families.camera_selection.metrics import segment_agreement
+from rigbench.scenarios.families.camera_selection.oracle_segments import (
+    SegmentOracle,
+    identification_score,
+    object_image_speed_px,
+    tracking_score,
+)
+from rigbench.scenarios.families.camera_selection.task import segment_s, selection_cameras, selection_rate_hz
 from rigbench.sim.ground_truth import Truth
-from rigbench.sim.sensors import SensorSuite
 from rigbench.sim.world import World
 
 
@@ -41,20 +45,17 @@ def _geoms_of(world: World, name: str) -> np.ndarray:
 
 
 class CameraSelectScorer:
-    def __init__(self, spec: ScenarioSpec, world: World, suite: SensorSuite, out_dir: Path | None) -> None:
+    def __init__(self, ctx: RunContext) -> None:
+        spec, world = ctx.spec, ctx.world
         self.spec = spec
-        self.out_dir = Path(out_dir) if out_dir is not None else None
         self.cameras = selection_cameras(spec)
-        rate_hz = selection_rate_hz(spec)
-        self.frames_per_segment = max(1, int(round(rate_hz * segment_s(spec))))
+        self.frames_per_segment = ctx.frames_per_window(selection_rate_hz(spec), segment_s(spec))
         self.tracking = SegmentOracle(self.cameras, self.frames_per_segment)
         self.identification = SegmentOracle(self.cameras, self.frames_per_segment)
-        calibration = suite.calibration()
-        self.K = {c: calibration[c].intrinsics.K for c in self.cameras}
+        self.K = {c: ctx.calibration[c].intrinsics.K for c in self.cameras}
         self.objects = {name: _geoms_of(world, name) for name in spec.oracle.objects}
         self.template_geoms = (_geoms_of(world, spec.oracle.template_object)
                                if spec.oracle.template_object else np.zeros(0, int))
-        self._world = world
         self._prev: dict[str, tuple[np.ndarray, dict[str, np.ndarray]]] = {}
         self.method_segments: list[SegmentSelection] = []
         # For a policy that reports no SegmentSelection (any SelectionPolicy): its main camera at each segment's
@@ -117,7 +118,7 @@ class CameraSelectScorer:
         self._sums = {c: 0.0 for c in self.cameras}
         self._ticks, self._start_s = 0, None
 
-    def finish(self) -> dict[str, float]:
+    def finish(self, out_dir: Path | None = None) -> dict[str, float]:
         tracking, ident = self.tracking.segments, self.identification.segments
         method_segments = self.method_segments or self.fallback_segments
         n = min(len(method_segments), len(tracking))
@@ -139,12 +140,13 @@ class CameraSelectScorer:
                 agreement = segment_agreement([method[i].identification_ranking for i in seen],
                                               [ident[i].ranking for i in seen])
                 metrics.update({f"identification_{k}": v for k, v in agreement.items() if k != "segments"})
-        if self.out_dir is not None:
-            self._write_outputs(method, [t.ranking for t in tracking[:n]], [t.ranking for t in ident[:n]])
+        if out_dir is not None:
+            self._write_outputs(Path(out_dir), method, [t.ranking for t in tracking[:n]],
+                                [t.ranking for t in ident[:n]])
         return {k: float(v) for k, v in metrics.items()}
 
-    def _write_outputs(self, method: list[SegmentSelection], oracle_tracking, oracle_ident) -> None:
-        from rigbench.scenarios import plots
+    def _write_outputs(self, out_dir: Path, method: list[SegmentSelection], oracle_tracking, oracle_ident) -> None:
+        from rigbench.scenarios.families.camera_selection import plots
 
         buf = io.StringIO()
         writer = csv.writer(buf)
@@ -156,14 +158,14 @@ class CameraSelectScorer:
                              " ".join(ot), " ".join(s.identification_ranking), " ".join(oi)]
                             + [f"{s.tracking_scores.get(c, 0.0):.3f}" for c in self.cameras]
                             + [f"{s.identification_scores.get(c, 0.0):.3f}" for c in self.cameras])
-        write_bytes(self.out_dir / "segments.csv", buf.getvalue().encode())
+        write_bytes(out_dir / "segments.csv", buf.getvalue().encode())
         index = np.array([s.index for s in method])
         plots.plot_segment_scores(index, {c: np.array([s.tracking_scores.get(c, 0.0) for s in method])
                                           for c in self.cameras},
                                   [s.tracking_ranking[0] for s in method], [r[0] for r in oracle_tracking],
-                                  self.out_dir / "tracking_scores.png", "tracking score per segment (paper 001 Fig. 4)")
+                                  out_dir / "tracking_scores.png", "tracking score per segment (paper 001 Fig. 4)")
         if method and method[0].identification_ranking:
             plots.plot_segment_scores(index, {c: np.array([s.identification_scores.get(c, 0.0) for s in method])
                                               for c in self.cameras},
                                       [s.identification_ranking[0] for s in method], [r[0] for r in oracle_ident],
-                                      self.out_dir / "identification_scores.png", "identification score per segment")
+                                      out_dir / "identification_scores.png", "identification score per segment")

@@ -8,8 +8,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from rigbench.scenarios.plots import plot_histograms_over_time, plot_segment_scores, plot_selection_timeline
-from rigbench.scenarios.scoring.switching import SwitchTimeline
+from rigbench.scenarios.families.camera_selection.plots import plot_histograms_over_time, plot_segment_scores, plot_selection_timeline
+from rigbench.scenarios.families.camera_selection.metrics import SwitchTimeline
 
 CAMERAS = ("front", "right", "back", "left")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rigbench.scenarios.scoring.switching import SWITCH_METRICS, SwitchTimeline, segment_agreement, switch_metrics
+from rigbench.scenarios.families.camera_selection.metrics import SWITCH_METRIC_NAMES, SwitchTimeline, segment_agreement, switch_metrics
 
 CAMERAS = ("front", "right", "back", "left")
 RATE_HZ = 10.0
@@ -44,7 +44,7 @@ def timeline(*, switches: dict[float, str] | None = None, occluded_from_s: float
 
 def test_a_switch_to_the_oracles_best_after_the_onset() -> None:
     metrics = switch_metrics(timeline(occluded_from_s=3.0, switches={4.5: "back"}))
-    assert set(metrics) == SWITCH_METRICS
+    assert set(metrics) == SWITCH_METRIC_NAMES
     assert metrics["occluded"] == 1.0 and metrics["occlusion_onset_s"] == pytest.approx(3.0)
     assert metrics["switched"] == 1.0
     assert metrics["switch_latency_s"] == pytest.approx(1.5, abs=1e-9)

@@ -1,0 +1,150 @@
+"""The camera-selection part of a scenario file: the `selection` and `oracle` sections, and what they resolve to.
+
+A scenario names the method by a registered name (SELECTION_METHODS) or by an import path `package.module:callable`;
+either way it is built as `factory(**params)` and must follow `rigbench.algorithms.camera_selection.SelectionPolicy`.
+Everything here is light (pydantic, no simulator): the loader validates with it before anything is built.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from rigbench.scenarios.cameras import camera_rates, resolve_camera
+from rigbench.scenarios.errors import ScenarioError
+from rigbench.scenarios.families.base import Section
+from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.sim.assets import scenes_dir
+
+DEFAULT_WINDOW_S = 2.0
+
+SELECTION_METHODS = {
+    "velocity_map": "rigbench.algorithms.camera_selection:VelocityMapSelector",  # paper 000
+    "feature_lifetime": "rigbench.algorithms.camera_selection:FeatureLifetimeSelector",  # paper 001
+    "keep_main": "rigbench.algorithms.camera_selection:KeepMain",
+    "most_features": "rigbench.algorithms.camera_selection:MostFeatures",
+}
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class SelectionSpec(_Strict):
+    """The camera-selection method: a registered name (SELECTION_METHODS) or an import path `pkg.module:callable`."""
+
+    method: str = "velocity_map"
+    params: dict[str, Any] = Field(default_factory=dict)
+    cameras: tuple[str, ...] | None = Field(None, description="sensor names or rig units; default: every rig unit "
+                                            "(its left camera), else every scene camera")
+    main_camera: str = "front"
+
+    @property
+    def import_path(self) -> str:
+        return SELECTION_METHODS.get(self.method, self.method)
+
+
+class OracleSpec(_Strict):
+    """How ground truth ranks the cameras (oracle_localisation.py and oracle_segments.py have the definitions)."""
+
+    v_min_px: float = Field(1.0, gt=0, description="px/frame: true image motion below this counts as static")
+    window_s: float | None = Field(None, gt=0, description="default: the method's window_s, else 2 s")
+    stride_px: int = Field(4, ge=1, le=32)
+    onset_dynamic_fraction: float = Field(0.5, gt=0, le=1)
+    lost_static_fraction: float = Field(0.3, gt=0, le=1)
+    false_window_s: float = Field(2.0, gt=0)
+    segment_s: float | None = Field(None, gt=0, description="camera_select: default the method's segment_s, else 2 s")
+    min_speed_px: float = Field(2.0, ge=0, description="camera_select: objects faster than this count as moving")
+    objects: tuple[str, ...] = ("ball", "green_box")
+    template_object: str | None = "target_brick"
+
+
+# Absent `selection` stays None (validate says what to give); absent `oracle` takes its defaults.
+SECTIONS: dict[str, Section] = {"selection": Section(SelectionSpec, required=True), "oracle": Section(OracleSpec)}
+
+
+def selection_cameras(spec: ScenarioSpec) -> tuple[str, ...]:
+    """The cameras the method chooses among, in rig order (ties are broken in this order)."""
+    sel = spec.selection
+    if sel is not None and sel.cameras is not None:
+        resolved = [resolve_camera(spec, c) for c in sel.cameras]
+        return tuple(c for c in resolved if c is not None)
+    if spec.rig is not None:
+        return tuple(f"{u}/left" for u in spec.rig.units)
+    return tuple(c.name for c in spec.cameras)
+
+
+def selection_rate_hz(spec: ScenarioSpec) -> float:
+    cameras = selection_cameras(spec)
+    rates = camera_rates(spec)
+    return min(rates[c] for c in cameras) if cameras else 0.0
+
+
+def method_params(spec: ScenarioSpec) -> dict[str, Any]:
+    """The method's parameters, with a relative template_path resolved against scenes/ (where templates live)."""
+    params = dict(spec.selection.params) if spec.selection is not None else {}
+    template = params.get("template_path")
+    if isinstance(template, str) and not Path(template).is_absolute():
+        params["template_path"] = str(scenes_dir() / template)
+    return params
+
+
+def window_s(spec: ScenarioSpec) -> float:
+    """The time window the oracle averages over: the scenario's, else the method's own, else 2 s."""
+    if spec.oracle.window_s is not None:
+        return spec.oracle.window_s
+    params = spec.selection.params if spec.selection is not None else {}
+    return float(params.get("window_s", DEFAULT_WINDOW_S))
+
+
+def segment_s(spec: ScenarioSpec) -> float:
+    if spec.oracle.segment_s is not None:
+        return spec.oracle.segment_s
+    params = spec.selection.params if spec.selection is not None else {}
+    return float(params.get("segment_s", DEFAULT_WINDOW_S))
+
+
+def validate(spec: ScenarioSpec, file: str) -> None:
+    """Checks across the selection section, the rig and the method's parameters; errors name file and field."""
+    from rigbench.algorithms.camera_selection import PolicyLoadError, load_policy, resolve_factory
+
+    sel = spec.selection
+    if sel is None:
+        raise ScenarioError(file, "selection", f"scorer {spec.scorer!r} scores a camera-selection method: give "
+                            "selection.method (a registered name or package.module:callable)")
+    known = sorted(camera_rates(spec))
+    for i, camera in enumerate(sel.cameras or ()):
+        if resolve_camera(spec, camera) is None:
+            raise ScenarioError(file, f"selection.cameras[{i}]", f"the scenario has no camera {camera!r}; "
+                                f"cameras: {known}")
+    cameras = selection_cameras(spec)
+    main = resolve_camera(spec, sel.main_camera)
+    if main is None or main not in cameras:
+        raise ScenarioError(file, "selection.main_camera", f"{sel.main_camera!r} is not one of the selection's "
+                            f"cameras {list(cameras)} (the rig has units {list(spec.rig.units) if spec.rig else []})")
+    try:
+        resolve_factory(sel.import_path)
+    except PolicyLoadError as exc:
+        raise ScenarioError(file, "selection.method", f"{exc}; registered methods: {sorted(SELECTION_METHODS)}") \
+            from None
+    rate_hz = selection_rate_hz(spec)
+    frame_s = 1.0 / rate_hz
+    params = method_params(spec)
+    for key in ("segment_s", "window_s"):
+        value = params.get(key)
+        if value is not None and (not isinstance(value, (int, float)) or value < frame_s):
+            raise ScenarioError(file, f"selection.params.{key}", f"{value!r} is shorter than one frame "
+                                f"({frame_s:.4g} s at {rate_hz:g} Hz)")
+    for key, value in (("oracle.segment_s", spec.oracle.segment_s), ("oracle.window_s", spec.oracle.window_s)):
+        if value is not None and value < frame_s:
+            raise ScenarioError(file, key, f"{value!r} is shorter than one frame ({frame_s:.4g} s at {rate_hz:g} Hz)")
+    template = params.get("template_path")
+    if template is not None and not Path(template).is_file():
+        raise ScenarioError(file, "selection.params.template_path", f"no template image at {template} "
+                            "(relative paths are taken from scenes/)")
+    try:  # building the method checks its parameters (names, types, ranges) before anything runs
+        load_policy(sel.import_path, params)
+    except (PolicyLoadError, ValueError, TypeError) as exc:
+        raise ScenarioError(file, "selection.params", str(exc)) from None
