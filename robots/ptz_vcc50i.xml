@@ -6,11 +6,11 @@
      along +z (MuJoCo cameras look down their -z: xyaxes "0 -1 0 0 0 1").
 
      Pan and tilt are position servos (radians; ctrlrange inherited from the joint ranges). The speed limits are not in
-     the model: sim/drive.py's PtzController slews the set-points at 90 and 70 deg/s and the servos follow. Each servo
+     the model: sim/ptz.py's PtzController slews the set-points at 90 and 70 deg/s and the servos follow. Each servo
      filters its set-point (timeconst 0.02 s, one 50 Hz control period) so set-points updated in 20 ms steps give a
      smooth motion whose peak speed stays within 3 % of the limit; the servo is about critically damped (kp 100,
      joint damping 2, armature 0.01) and lags a full-speed slew by about 0.04 s. Zoom is a run-time change of
-     model.cam_fovy (sim/drive.py ptz_set_zoom). Size about 100 x 100 x 90 mm, 0.34 kg (est.); no collisions. -->
+     model.cam_fovy (sim/ptz.py ptz_set_zoom). Size about 100 x 100 x 90 mm, 0.34 kg (est.); no collisions. -->
 <mujoco model="ptz">
   <worldbody>
     <body name="head">

@@ -25,10 +25,8 @@ BENCH_CAMERAS = (presets.floor_camera(), presets.xtion())
 
 
 def _world(sensor_visuals: bool) -> tuple[World, list[ViewRequest]]:
-    probe = [ViewRequest("x", 320, 240)] * 5 + [ViewRequest("y", 640, 480)]
-    size = TiledRenderer.offscreen_size(probe)
     world = World.build(WorldConfig(scene="office", robot="patrolbot", rig=BENCH_RIG, cameras=BENCH_CAMERAS,
-                                    sensor_visuals=sensor_visuals, offscreen_size_px=size))
+                                    sensor_visuals=sensor_visuals))
     cams = world.names.cameras
     requests = [ViewRequest(cams[f"{u}/left"], 320, 240, grey=True, depth=u in BENCH_RIG.depth_units)
                 for u in BENCH_RIG.units]

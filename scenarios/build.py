@@ -12,24 +12,16 @@ from rigbench.scenarios.families.base import TruthRequest
 from rigbench.scenarios.cameras import camera_spec, resolve_camera, rig_config
 from rigbench.scenarios.spec import ScenarioSpec
 from rigbench.sim.odometry import EncoderParams
-from rigbench.sim.render import TiledRenderer, ViewRequest
 from rigbench.sim.robot_spec import ROBOT_SPECS
 from rigbench.sim.sensors import SensorConfig
 from rigbench.sim.world import World, WorldConfig, compile_mjcf, compose
 
 
 def world_config(spec: ScenarioSpec, *, sensor_visuals: bool = True) -> WorldConfig:
-    rig = rig_config(spec)
-    cameras = tuple(camera_spec(c) for c in spec.cameras)
-    requests = []
-    if rig is not None:
-        requests += [ViewRequest(f"rig/{u}/{s}", rig.width_px, rig.height_px) for u in rig.units
-                     for s in ("left", "right") if s == "left" or rig.renders_right(u)]
-    requests += [ViewRequest(c.name, c.width_px, c.height_px) for c in cameras]
-    size = TiledRenderer.offscreen_size(requests) if requests else (64, 64)
-    return WorldConfig(scene=spec.world.scene, robot=spec.world.robot, spawn=spec.world.spawn, rig=rig,
-                       cameras=cameras, timestep_s=spec.world.timestep_s, sensor_visuals=sensor_visuals,
-                       offscreen_size_px=size)
+    """The world of a scenario (the offscreen buffer is sized by sim for the views its sensors render)."""
+    return WorldConfig(scene=spec.world.scene, robot=spec.world.robot, spawn=spec.world.spawn, rig=rig_config(spec),
+                       cameras=tuple(camera_spec(c) for c in spec.cameras), timestep_s=spec.world.timestep_s,
+                       sensor_visuals=sensor_visuals)
 
 
 def sensor_config(spec: ScenarioSpec, truth: TruthRequest = TruthRequest()) -> SensorConfig:

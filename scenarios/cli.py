@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 
-# Headless rendering is chosen here, at the entry point, before anything imports mujoco (DESIGN.md).
+# Headless rendering is chosen here, at the entry point, before anything imports mujoco (MuJoCo reads MUJOCO_GL when it is first imported).
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import inspect  # noqa: E402

@@ -1,6 +1,6 @@
 """The gate commands of `rigbench`: check, baseline, report. `register(app)` adds them to the typer app.
 
-Exit codes (DESIGN.md): 0 the check passed (or the file was written); 1 a regression or something missing;
+Exit codes (README.md): 0 the check passed (or the file was written); 1 a regression or something missing;
 2 bad input (a DIR without summary.json, an unreadable baseline), with the file named.
 With `check --json` the verdict list goes to stdout as JSON and the table to stderr, so the JSON can be piped.
 """

@@ -1,4 +1,4 @@
-"""Errors with the exit codes of the command line (DESIGN.md)."""
+"""Errors with the exit codes of the command line (README.md, "Exit codes")."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The regression gate: a baseline from a batch, and a batch checked against a baseline (DESIGN.md, CI gate).
+"""The regression gate: a baseline from a batch, and a batch checked against a baseline (the CI gate).
 
 A batch directory holds `summary.json` (the shared batch contract: per scenario key the run counts, the pass rate
 and per-metric statistics over seeds). A baseline (`scenarios/baselines/<suite>.json`) holds, per scenario key and

@@ -27,7 +27,7 @@ def scenario_names() -> list[str]:
 
 
 def resolve(name_or_path: str) -> Path:
-    """A scenario name (`drive/office_loop`) or a path to a YAML file."""
+    """A scenario name (its path under scenarios/suites/ without .yaml) or a path to a YAML file."""
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml") and path.is_file():
         return path

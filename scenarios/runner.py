@@ -1,4 +1,4 @@
-"""Run one scenario: build the world, drive it, render the sensors due at each tick, score, write the result.
+"""Run one scenario: build the world, step it, render the sensors due at each tick, score, write the result.
 
 The loop, per physics step: at control ticks the host's commands (or the scripted motion) and the PTZ heads, then
 the people, capture, host.step, scorer.observe, the recording, world.step. It names no family: the scenario's

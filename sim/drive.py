@@ -1,9 +1,7 @@
-"""Robot motion: a differential-drive controller within the robot's limits, a waypoint follower, and the PTZ head.
+"""Robot motion: a differential-drive controller within the robot's limits and a waypoint follower.
 
-Pure controllers: they turn commands into set-points (wheel speeds in rad/s for World.set_wheel_speeds, joint
-angles for the PTZ servos) and keep no reference to the world. The only model access is `ptz_set_zoom`, which
-writes a camera's fovy. Robot limits come from sim/robot_spec.py; the PTZ defaults are the Canon VC-C50i's
-(`PtzLimits`).
+Pure controllers: they turn commands into wheel speeds (rad/s, for World.set_wheel_speeds) and keep no reference
+to the world. Robot limits come from sim/robot_spec.py. The PTZ head is in sim/ptz.py.
 """
 
 from __future__ import annotations
@@ -11,12 +9,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from rigbench.algorithms.types import Pose2D
-from rigbench.sim.conventions import vfov_from_hfov_deg, wrap_angle
+from rigbench.sim.conventions import wrap_angle
 from rigbench.sim.robot_spec import RobotSpec
 
 
@@ -24,7 +21,8 @@ def _clamp(value: float, limit: float) -> float:
     return max(-limit, min(limit, value))
 
 
-def _slew(current: float, target: float, max_step: float) -> float:
+def slew(current: float, target: float, max_step: float) -> float:
+    """`current` moved towards `target` by at most `max_step` (a rate limit applied per control tick)."""
     return current + _clamp(target - current, max_step)
 
 
@@ -77,8 +75,8 @@ class DriveController:
             raise ValueError(f"control step dt_s must be positive, got {dt_s}")
         v_target = _clamp(v_m_s, self.max_speed_m_s)
         omega_target = _clamp(omega_rad_s, self.max_yaw_rate_rad_s)
-        self._v = _slew(self._v, v_target, self.spec.max_accel_m_s2 * dt_s)
-        self._omega = _slew(self._omega, omega_target, self.spec.max_yaw_accel_rad_s2 * dt_s)
+        self._v = slew(self._v, v_target, self.spec.max_accel_m_s2 * dt_s)
+        self._omega = slew(self._omega, omega_target, self.spec.max_yaw_accel_rad_s2 * dt_s)
         # The faster wheel may not exceed the absolute wheel speed: scale both, keeping the path's curvature.
         fastest = abs(self._v) + abs(self._omega) * 0.5 * self.spec.track_m
         if fastest > self.spec.abs_max_speed_m_s:
@@ -179,61 +177,3 @@ class WaypointFollower:
         """One control step: the wheel speeds to send to World.set_wheel_speeds."""
         v, omega = self.command(pose)
         return self.controller.step(v, omega, dt_s)
-
-
-# -- pan / tilt / zoom head ------------------------------------------------------------------------------------------
-
-@dataclass(frozen=True, slots=True)
-class PtzLimits:
-    """Travel, speed and zoom of a PTZ head. Defaults: Canon VC-C50i (ARIA ArVCC4: pan +-98 deg at up to 90 deg/s,
-    tilt -30 to +88 deg at up to 70 deg/s, HFOV 45 deg wide to 1.97 deg tele)."""
-
-    pan_range_deg: tuple[float, float] = (-98.0, 98.0)
-    tilt_range_deg: tuple[float, float] = (-30.0, 88.0)  # positive looks up
-    pan_speed_deg_s: float = 90.0
-    tilt_speed_deg_s: float = 70.0
-    hfov_range_deg: tuple[float, float] = (1.97, 45.0)  # tele, wide
-
-
-VCC50I = PtzLimits()
-
-
-class PtzController:
-    """Pan and tilt set-points for the head's position servos, slewed at the head's speed limits.
-
-    The servos in robots/ptz_vcc50i.xml follow a set-point with about 0.02 s of lag; the speed limit lives here
-    rather than in the model, so a scenario changing a limit needs no MJCF edit.
-    """
-
-    def __init__(self, limits: PtzLimits = VCC50I, *, pan_rad: float = 0.0, tilt_rad: float = 0.0) -> None:
-        self.limits = limits
-        self.pan_rad = pan_rad
-        self.tilt_rad = tilt_rad
-
-    def step(self, target_pan_rad: float, target_tilt_rad: float, dt_s: float) -> tuple[float, float]:
-        """Set-points (pan_rad, tilt_rad) after one control step towards the targets, clipped to the travel."""
-        lim = self.limits
-        pan = min(max(target_pan_rad, math.radians(lim.pan_range_deg[0])), math.radians(lim.pan_range_deg[1]))
-        tilt = min(max(target_tilt_rad, math.radians(lim.tilt_range_deg[0])), math.radians(lim.tilt_range_deg[1]))
-        self.pan_rad = _slew(self.pan_rad, pan, math.radians(lim.pan_speed_deg_s) * dt_s)
-        self.tilt_rad = _slew(self.tilt_rad, tilt, math.radians(lim.tilt_speed_deg_s) * dt_s)
-        return self.pan_rad, self.tilt_rad
-
-
-def ptz_set_servos(data: mujoco.MjData, actuators: tuple[str, str], pan_rad: float, tilt_rad: float) -> None:
-    """Write pan/tilt set-points to the head's servos; `actuators` as in WorldNames.ptz[sensor]."""
-    data.actuator(actuators[0]).ctrl[0] = pan_rad
-    data.actuator(actuators[1]).ctrl[0] = tilt_rad
-
-
-def ptz_set_zoom(model: mujoco.MjModel, camera_id: int, hfov_deg: float, width_px: int, height_px: int, *,
-                 limits: PtzLimits = VCC50I) -> float:
-    """Zoom: set the camera's vertical fovy for a horizontal field of view, clipped to the lens's range.
-
-    MuJoCo's fovy is vertical; the image aspect ratio converts (square pixels). Takes effect at the next render.
-    Returns the fovy written, degrees.
-    """
-    hfov = min(max(hfov_deg, limits.hfov_range_deg[0]), limits.hfov_range_deg[1])
-    fovy_deg = vfov_from_hfov_deg(hfov, width_px, height_px)
-    model.cam_fovy[camera_id] = fovy_deg
-    return fovy_deg

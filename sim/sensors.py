@@ -7,7 +7,7 @@ and the Truth of the same instant (what only the simulator knows), separately.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -53,6 +53,25 @@ class _Camera:
     kind: str  # "grey" | "rgb"
     depth_model: str | None  # "ideal" | "noisy" | "stereo" | "xtion" | None
     stereo_partner: str | None = None  # the right camera's sensor name, for stereo depth
+
+
+def rendered_views(rig: RigConfig | None, cameras: Sequence[CameraSpec]) -> list[ViewRequest]:
+    """Every image a sensor suite renders for this rig and these cameras, by sensor name: each rig unit's left
+    camera, its right one when the rig renders it, and every other camera. The offscreen buffer is sized from it."""
+    views = []
+    if rig is not None:
+        for unit in rig.units:
+            views.append(ViewRequest(f"{unit}/left", rig.width_px, rig.height_px))
+            if rig.renders_right(unit):
+                views.append(ViewRequest(f"{unit}/right", rig.width_px, rig.height_px))
+    views += [ViewRequest(c.name, c.width_px, c.height_px) for c in cameras]
+    return views
+
+
+def offscreen_size_for(rig: RigConfig | None, cameras: Sequence[CameraSpec]) -> tuple[int, int]:
+    """(width, height) of the offscreen buffer the suite's renderer needs (a token buffer when nothing renders)."""
+    views = rendered_views(rig, cameras)
+    return TiledRenderer.offscreen_size(views) if views else (64, 64)
 
 
 class SensorSuite:

@@ -38,7 +38,8 @@ class WorldConfig:
     timestep_s: float = 0.002
     # Sensor visual settings (no shadows, no MSAA, low tessellation); off only for the naive render benchmark.
     sensor_visuals: bool = True
-    offscreen_size_px: tuple[int, int] = (640, 480)
+    # The offscreen buffer; None sizes it for the views the sensor suite renders (sim.sensors.offscreen_size_for).
+    offscreen_size_px: tuple[int, int] | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -134,7 +135,12 @@ def compose(config: WorldConfig) -> tuple[mjcf.RootElement, WorldNames]:
         _attach_camera(root, robot, spec, cameras, ptz)
     if config.sensor_visuals:
         apply_sensor_visuals(root)
-    set_offscreen_size(root, *config.offscreen_size_px)
+    size = config.offscreen_size_px
+    if size is None:
+        from rigbench.sim.sensors import offscreen_size_for  # sensors builds on World: imported here, not above
+
+        size = offscreen_size_for(config.rig, config.cameras)
+    set_offscreen_size(root, *size)
     prefix = f"{robot.model}/" if robot is not None else None
     names = WorldNames(
         robot=prefix,

@@ -19,10 +19,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from rigbench.scenarios.atomic import write_json
-
-# scenarios.loader imports the simulator (and so mujoco): it is imported inside the functions that need it, so that
-# a spawned or Ray worker can unpickle a PlannedRun and set MUJOCO_GL before mujoco is first imported.
-SUITES_DIR = Path(__file__).resolve().parents[1] / "suites"
+from rigbench.scenarios.loader import SUITES_DIR  # the loader imports no simulator: a worker may unpickle a plan first
 
 SUITE_SUFFIX = ".suite.yaml"
 _SAFE = re.compile(r"[^A-Za-z0-9._-]+")

@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from tests.architecture.imports import ROOT, imported_modules, violations
+from tests.architecture.imports import ROOT, imported_modules, module_name, violations
 
 FORBIDDEN = ("mujoco", "dm_control", "rigbench.sim", "rigbench.scenarios", "sim", "scenarios")
 
@@ -21,9 +21,7 @@ def test_algorithms_import_nothing_from_the_simulator() -> None:
 
 
 def test_importing_every_algorithm_module_loads_no_simulator() -> None:
-    modules = sorted("rigbench." + ".".join(p.relative_to(ROOT).with_suffix("").parts)
-                     for p in (ROOT / "algorithms").rglob("*.py"))
-    modules = [m.removesuffix(".__init__") for m in modules]
+    modules = sorted(module_name(p) for p in (ROOT / "algorithms").rglob("*.py"))
     code = ("import sys, importlib\n"
             f"for m in {modules!r}: importlib.import_module(m)\n"
             f"bad = sorted(m for m in sys.modules if any(m == f or m.startswith(f + '.') for f in {FORBIDDEN!r}))\n"

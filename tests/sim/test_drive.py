@@ -12,8 +12,8 @@ import pytest
 import rigbench.sim.world as sim_world
 from rigbench.sim import presets
 from rigbench.sim.conventions import vfov_from_hfov_deg
-from rigbench.sim.drive import (DriveController, PtzController, WaypointFollower, ptz_set_servos, ptz_set_zoom,
-                       wheel_speeds)
+from rigbench.sim.drive import DriveController, WaypointFollower, wheel_speeds
+from rigbench.sim.ptz import PtzController, ptz_set_servos, ptz_set_zoom
 from rigbench.sim.robot_spec import PIONEER_3DX, ROBOT_SPECS
 from rigbench.sim.world import World, WorldConfig
 

@@ -1,7 +1,7 @@
 """The localisation oracle of camera switching (paper 000): which camera a method *should* have chosen.
 
 Scoring-side only (it reads truth: true depth, segmentation, noise-free images, true poses); the selection
-methods in `algorithms.camera_selection` never see any of it. Pure functions on arrays plus two small
+methods in `rigbench.algorithms.camera_selection` never see any of it. Pure functions on arrays plus two small
 accumulators; the scorer and runner wire them to `sim.ground_truth.Truth`.
 
 Localisation oracle (paper 000: the best view keeps the most static features)

@@ -20,13 +20,9 @@ from types import MappingProxyType
 import numpy as np
 import numpy.typing as npt
 
+from rigbench.algorithms.types import CameraIntrinsics
 from rigbench.scenarios.families.camera_selection.ranking import check_names, check_scores, rank_cameras
-
-
-def _project(K: npt.NDArray[np.float64], T_camera_world: npt.NDArray[np.float64],
-             p_world: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], float]:
-    p_c = T_camera_world[:3, :3] @ p_world + T_camera_world[:3, 3]
-    return K[:2, :2] @ (p_c[:2] / p_c[2]) + K[:2, 2], float(p_c[2])
+from rigbench.sim.conventions import project_point
 
 
 def object_image_speed_px(
@@ -35,7 +31,7 @@ def object_image_speed_px(
     point_object: npt.ArrayLike,
     T_world_camera_now: npt.NDArray[np.float64],
     T_world_camera_next: npt.NDArray[np.float64],
-    K: npt.NDArray[np.float64],
+    intrinsics: CameraIntrinsics,
 ) -> float:
     """Image speed (px/frame) of a point fixed on an object, from true object and camera poses at frames j, j+1.
 
@@ -43,7 +39,7 @@ def object_image_speed_px(
       T_world_object_now, T_world_object_next: (4, 4) object (body) poses.
       point_object: (3,) the point in the object frame, metres (e.g. the geom's centre).
       T_world_camera_now, T_world_camera_next: (4, 4) camera poses, OpenCV camera frame.
-      K: (3, 3) intrinsics.
+      intrinsics: the camera's pinhole intrinsics.
     Returns:
       |uv_next - uv_now| in px; NaN when the point is behind the camera at either frame (NaN > x is False, so
       such an object never counts as moving).
@@ -51,8 +47,8 @@ def object_image_speed_px(
     p_obj = np.append(np.asarray(point_object, np.float64), 1.0)
     p_now = (np.asarray(T_world_object_now, np.float64) @ p_obj)[:3]
     p_next = (np.asarray(T_world_object_next, np.float64) @ p_obj)[:3]
-    uv_now, z_now = _project(K, np.linalg.inv(T_world_camera_now), p_now)
-    uv_next, z_next = _project(K, np.linalg.inv(T_world_camera_next), p_next)
+    uv_now, z_now = project_point(intrinsics, T_world_camera_now, p_now)
+    uv_next, z_next = project_point(intrinsics, T_world_camera_next, p_next)
     if z_now <= 0 or z_next <= 0:
         return float("nan")
     return float(np.linalg.norm(uv_next - uv_now))

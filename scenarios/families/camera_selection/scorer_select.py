@@ -52,7 +52,7 @@ class CameraSelectScorer:
         self.frames_per_segment = ctx.frames_per_window(selection_rate_hz(spec), segment_s(spec))
         self.tracking = SegmentOracle(self.cameras, self.frames_per_segment)
         self.identification = SegmentOracle(self.cameras, self.frames_per_segment)
-        self.K = {c: ctx.calibration[c].intrinsics.K for c in self.cameras}
+        self.intrinsics = {c: ctx.calibration[c].intrinsics for c in self.cameras}
         self.objects = {name: _geoms_of(world, name) for name in spec.oracle.objects}
         self.template_geoms = (_geoms_of(world, spec.oracle.template_object)
                                if spec.oracle.template_object else np.zeros(0, int))
@@ -86,7 +86,7 @@ class CameraSelectScorer:
             speeds = {}
             for name, geoms in self.objects.items():
                 speed = object_image_speed_px(poses[name], poses_prev[name], np.zeros(3), T_cam, T_cam_prev,
-                                              self.K[c])
+                                              self.intrinsics[c])
                 speeds.update({int(g): speed for g in geoms})
             seg = truth.segmentation[c]
             tracking[c] = tracking_score(seg, set(speeds), speeds, self.spec.oracle.min_speed_px)

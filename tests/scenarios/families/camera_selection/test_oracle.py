@@ -8,6 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
+from rigbench.algorithms.types import CameraIntrinsics
 from rigbench.algorithms.timing import frames_per_window as window_frames
 from rigbench.scenarios.families.camera_selection.oracle_localisation import (
     LocalisationParams,
@@ -27,7 +28,8 @@ from rigbench.scenarios.families.camera_selection.oracle_segments import (
 
 H, W = 48, 64
 F_PX = 50.0
-K = np.array([[F_PX, 0.0, W / 2], [0.0, F_PX, H / 2], [0.0, 0.0, 1.0]])
+INTRINSICS = CameraIntrinsics(W, H, F_PX, F_PX, W / 2, H / 2)
+K = INTRINSICS.K
 PARAMS = LocalisationParams()
 
 
@@ -169,17 +171,17 @@ def test_window_matches_the_methods_queue_length() -> None:
 def test_object_image_speed_is_f_dx_over_z_for_sideways_object_motion() -> None:
     T_cam = pose(t=(0.0, 0.0, -4.0))  # camera 4 m behind the object along its optical axis (world = camera axes)
     point_object = np.array([0.05, -0.02, 0.0])
-    speed = object_image_speed_px(pose(), pose(t=(0.08, 0.0, 0.0)), point_object, T_cam, T_cam, K)
+    speed = object_image_speed_px(pose(), pose(t=(0.08, 0.0, 0.0)), point_object, T_cam, T_cam, INTRINSICS)
     assert speed == pytest.approx(F_PX * 0.08 / 4.0, rel=1e-12)
     # The same relative motion by moving the camera instead: same speed.
-    moved = object_image_speed_px(pose(), pose(), point_object, T_cam, T_cam @ pose(t=(-0.08, 0.0, 0.0)), K)
+    moved = object_image_speed_px(pose(), pose(), point_object, T_cam, T_cam @ pose(t=(-0.08, 0.0, 0.0)), INTRINSICS)
     assert moved == pytest.approx(speed, rel=1e-12)
     # A turning object: the point rotates about the body origin.
     c, s = math.cos(0.1), math.sin(0.1)
     R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    turned = object_image_speed_px(pose(), pose(R), point_object, T_cam, T_cam, K)
+    turned = object_image_speed_px(pose(), pose(R), point_object, T_cam, T_cam, INTRINSICS)
     assert turned == pytest.approx(F_PX / 4.0 * np.linalg.norm(R[:2, :2] @ point_object[:2] - point_object[:2]))
-    assert math.isnan(object_image_speed_px(pose(), pose(), point_object, pose(t=(0, 0, 1.0)), T_cam, K))
+    assert math.isnan(object_image_speed_px(pose(), pose(), point_object, pose(t=(0, 0, 1.0)), T_cam, INTRINSICS))
 
 
 def test_tracking_score_counts_only_fast_objects_of_interest() -> None:

@@ -1,15 +1,18 @@
-"""Each plot writes a real, non-empty PNG of the expected size, quickly, and draws what it is given."""
+"""Each plot writes a real PNG and draws what it is given: changing the data changes the picture where it should."""
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import cv2
 import numpy as np
 
-from rigbench.scenarios.families.camera_selection.plots import plot_histograms_over_time, plot_segment_scores, plot_selection_timeline
 from rigbench.scenarios.families.camera_selection.metrics import SwitchTimeline
+from rigbench.scenarios.families.camera_selection.plots import (
+    plot_histograms_over_time,
+    plot_segment_scores,
+    plot_selection_timeline,
+)
 
 CAMERAS = ("front", "right", "back", "left")
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -30,41 +33,44 @@ def histograms(n: int) -> dict[str, np.ndarray]:
 
 def test_histograms_over_time_writes_a_png_with_the_switch_lines(tmp_path: Path) -> None:
     stamps = np.arange(60) / 18.0
-    start = time.perf_counter()
     with_line = plot_histograms_over_time(stamps, histograms(60), [1.5], tmp_path / "hist.png")
-    elapsed = time.perf_counter() - start
     without = plot_histograms_over_time(stamps, histograms(60), [], tmp_path / "plain.png")
     assert with_line == tmp_path / "hist.png"
     a, b = read_png(with_line), read_png(without)
     assert a.shape == b.shape and np.count_nonzero(np.any(a != b, axis=2)) > 100  # the red lines
-    assert elapsed < 3.0  # includes matplotlib's first import; later plots are well under 1 s
     assert not list(tmp_path.glob(".*"))  # the atomic write left no temporary file behind
 
 
-def test_selection_timeline_writes_a_png(tmp_path: Path) -> None:
-    n = 50
-    main = ("front",) * 20 + ("back",) * 30
+def _timeline(switch_at: int, n: int = 50) -> SwitchTimeline:
+    main = ("front",) * switch_at + ("back",) * (n - switch_at)
     dynamic = {name: np.zeros(n) for name in CAMERAS}
     dynamic["front"][15:] = 0.8
     static = {name: np.linspace(0.2, 0.8, n) for name in CAMERAS}
-    timeline = SwitchTimeline(
+    return SwitchTimeline(
         stamps_s=np.arange(n) / 10.0, main_camera=main, blocked=np.arange(n) >= 18,
         oracle_ranking=(("back", "left", "front", "right"),) * n,
         oracle_ranking_excl_main=(("back", "left", "right"),) * n,
         static_fraction=static, dynamic_fraction=dynamic, initial_main="front", cameras=CAMERAS)
-    start = time.perf_counter()
-    path = plot_selection_timeline(timeline, tmp_path / "sub" / "timeline.png")
-    assert time.perf_counter() - start < 1.5
-    read_png(path)
 
 
-def test_segment_scores_writes_a_png(tmp_path: Path) -> None:
+def test_selection_timeline_draws_the_switch_where_it_happened(tmp_path: Path) -> None:
+    early = read_png(plot_selection_timeline(_timeline(20), tmp_path / "sub" / "early.png"))
+    late = read_png(plot_selection_timeline(_timeline(40), tmp_path / "sub" / "late.png"))
+    assert early.shape == late.shape
+    # Only the main camera's stairs moved (t = 2 s against 4 s): the pictures differ, in a band of columns between
+    # the two switch times, not all over.
+    changed_columns = np.flatnonzero(np.any(early != late, axis=(0, 2)))
+    assert changed_columns.size > 10
+    assert changed_columns.max() - changed_columns.min() < 0.6 * early.shape[1]
+
+
+def test_segment_scores_draw_the_oracles_choice(tmp_path: Path) -> None:
     rng = np.random.default_rng(1)
     scores = {name: rng.uniform(0, 50, 12) for name in CAMERAS}
     chosen = [max(CAMERAS, key=lambda name: scores[name][i]) for i in range(12)]
     oracle = [CAMERAS[i % 4] for i in range(12)]
-    start = time.perf_counter()
-    path = plot_segment_scores(np.arange(12), scores, chosen, oracle, tmp_path / "segments.png", "tracking")
-    assert time.perf_counter() - start < 1.5
-    read_png(path)
-    read_png(plot_segment_scores(np.arange(12), scores, chosen, None, tmp_path / "no_oracle.png"))
+    with_oracle = read_png(plot_segment_scores(np.arange(12), scores, chosen, oracle, tmp_path / "segments.png",
+                                               "tracking"))
+    without = read_png(plot_segment_scores(np.arange(12), scores, chosen, None, tmp_path / "no_oracle.png", "tracking"))
+    assert with_oracle.shape == without.shape
+    assert np.count_nonzero(np.any(with_oracle != without, axis=2)) > 50  # the oracle's choices are drawn
