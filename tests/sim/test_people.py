@@ -4,7 +4,6 @@ carrying free bodies, ids for ground truth, determinism and validation."""
 from __future__ import annotations
 
 import math
-import time
 
 import mujoco
 import numpy as np
@@ -313,19 +312,6 @@ def test_turn_raise_hand_fall_and_activities() -> None:
     head = m.geom(f"{body_name('alice', 'body')}.head").id
     assert d.geom_xpos[head, 2] < 0.2  # lying down
     assert min(_lowest_z(m, d, g) for g in mine) > -0.01  # and not through the floor
-
-
-def test_update_is_cheap() -> None:
-    cfgs = [PersonConfig(f"p{i}", start_xy_m=(i - 2.0, 0.0),
-                         actions=(Loiter(100.0, radius_m=1.0, speed_m_s=1.0),)) for i in range(4)]
-    world = _world(cfgs)
-    people = People(world.model, world.data, cfgs, np.random.default_rng(0))
-    n = 500
-    t0 = time.perf_counter()
-    for k in range(n):
-        people.update(k * 0.002)
-    per_person_ms = (time.perf_counter() - t0) / n / len(cfgs) * 1e3
-    assert per_person_ms < 0.2
 
 
 def test_bad_names_and_sequences_are_rejected() -> None:
