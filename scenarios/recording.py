@@ -5,16 +5,13 @@ needed."""
 
 from __future__ import annotations
 
-import hashlib
-import json
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
-
-from typing import Any
 
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.context import RunContext
@@ -50,8 +47,7 @@ def recording_id(spec: ScenarioSpec, seed: int) -> str:
     """The run's recording id: the scenario name, the seed and a short hash of the resolved spec (family sections
     included: they are extras, which model_dump writes). Deterministic, and different between seeds and between
     resolved scenarios (the same name with other overrides), so recordings of two runs opened together stay two."""
-    resolved = json.dumps(spec.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
-    return f"{spec.name}-seed{seed}-{hashlib.sha256(resolved.encode()).hexdigest()[:10]}"
+    return f"{spec.name}-seed{seed}-{spec.content_hash()[:10]}"
 
 
 def eye_for_bounds(lo: np.ndarray, hi: np.ndarray, *, fov_deg: float = EYE_FOV_DEG,

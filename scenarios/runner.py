@@ -43,6 +43,7 @@ class RunResult:
     status: str  # "passed" | "failed" (criteria) | "error" (the run itself failed)
     scorer: str = ""
     family: str = ""
+    scenario_hash: str = ""  # ScenarioSpec.content_hash() of what ran: --resume re-runs a result made from another
     metrics: dict[str, float] = field(default_factory=dict)
     criteria: list[dict[str, Any]] = field(default_factory=list)
     sim_s: float = 0.0
@@ -60,7 +61,7 @@ class RunResult:
 
     def to_json(self) -> dict[str, Any]:
         doc = {"scenario": self.scenario, "seed": self.seed, "rigbench": __version__, "scorer": self.scorer,
-               "family": self.family, "passed": self.passed, "status": self.status, "metrics": self.metrics,
+               "family": self.family, "scenario_hash": self.scenario_hash, "passed": self.passed, "status": self.status, "metrics": self.metrics,
                "criteria": self.criteria, "sim_s": self.sim_s, "wall_s": self.wall_s, "frames": self.frames,
                "frames_expected": self.frames_expected, "parameters": self.parameters, "figures": self.figures}
         if self.error is not None:
@@ -90,7 +91,8 @@ def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = N
     """Run a validated scenario (from `loader.load`, with the same registry). Never raises for a failure of the run
     itself: that becomes status 'error'."""
     seed = spec.seed if seed is None else seed
-    result = RunResult(spec.name, seed, False, "error", scorer=spec.scorer, parameters=dict(parameters or {}))
+    result = RunResult(spec.name, seed, False, "error", scorer=spec.scorer, scenario_hash=spec.content_hash(),
+                       parameters=dict(parameters or {}))
     t0 = time.perf_counter()
     try:
         _simulate(spec, seed, result, out_dir, rerun_path, families)

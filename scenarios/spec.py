@@ -10,6 +10,8 @@ never a silent default.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import re
 from typing import Annotated, Any, Literal, Union
 
@@ -248,6 +250,13 @@ class ScenarioSpec(BaseModel):
     def sections(self) -> dict[str, Any]:
         """The family sections: validated models after loading, raw values before."""
         return dict(self.model_extra or {})
+
+    def content_hash(self) -> str:
+        """SHA-256 (hex) of the resolved scenario, family sections included: what a run was made from. Equal for
+        the same file and overrides, different for any change of a field (results from another version of a
+        scenario are never taken for this one's)."""
+        resolved = json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(resolved.encode()).hexdigest()
 
     def with_sections(self, sections: dict[str, Any]) -> "ScenarioSpec":
         """The same spec with its family sections replaced (validated models, or None for an absent section)."""
