@@ -32,7 +32,8 @@ demo: setup
 
 # The tests, then the smoke batch and the regression gate against the committed baseline. A run that fails its
 # criteria (batch exit 1) is left to the gate, which compares pass rates and every metric with the baseline and
-# names what moved; a run that errors (exit 3) stops here.
+# names what moved; a run that errors (exit 3) stops here. The check is strict (its default): a scenario or metric
+# the baseline lacks fails too, as does any NaN or inf result; never add --lenient here.
 SMOKE_OUT := out/ci/smoke
 test: setup
 	$(BIN)/pytest -q -n 2
@@ -41,10 +42,12 @@ test: setup
 	$(BIN)/rigbench check $(SMOKE_OUT) --baseline scenarios/baselines/smoke.json
 
 # A new smoke baseline after an intended change of results (review the diff of the JSON before committing it).
+# The batch is then checked against it: a metric left out of it (NaN or inf in some run) fails here, not in CI.
 baseline: setup
 	rm -rf $(SMOKE_OUT)
 	$(BIN)/rigbench batch smoke --workers 2 --out $(SMOKE_OUT) || [ $$? -eq 1 ]
 	$(BIN)/rigbench baseline $(SMOKE_OUT) --out scenarios/baselines/smoke.json
+	$(BIN)/rigbench check $(SMOKE_OUT) --baseline scenarios/baselines/smoke.json
 
 bench: setup
 	$(BIN)/rigbench bench render

@@ -9,10 +9,12 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import inspect  # noqa: E402
 import json  # noqa: E402
+import signal  # noqa: E402
 import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
 from collections.abc import Callable  # noqa: E402
-from typing import Annotated, Optional  # noqa: E402
+from contextlib import contextmanager  # noqa: E402
+from typing import Annotated, NoReturn, Optional  # noqa: E402
 
 import typer  # noqa: E402
 from rich.console import Console  # noqa: E402
@@ -41,31 +43,43 @@ def _root(version: Annotated[bool, typer.Option("--version", callback=_print_ver
     pass
 
 
-def _load_or_exit(scenario: str, overrides: list[str] | None):
+PLUGINS_HELP = ("a scenario may name its method by import path (package.module:Class); importing that module runs "
+                "its code, as running a Python script does. --no-plugins refuses such files without importing them")
+
+
+def _load_or_exit(scenario: str, overrides: list[str] | None, *, plugins: bool = True):
     """The validated scenario, or exit 2 with the file and field named (nothing imported or written beyond that)."""
     from rigbench.scenarios.loader import load
 
     try:
-        return load(scenario, overrides or [])
+        return load(scenario, overrides or [], allow_plugins=plugins)
     except ScenarioError as exc:
-        console.print(f"[bold red]error:[/] {exc}", highlight=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        _bad_input(exc)
+
+
+def _bad_input(exc: Exception) -> NoReturn:
+    console.print(f"[bold red]error:[/] {exc}", highlight=False)
+    raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
 @app.command("list")
 def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios with this tag")] = None,
              suite: Annotated[Optional[str], typer.Option(help="the runs of this suite (smoke, full, or a "
-                                                          ".suite.yaml file)")] = None) -> None:
-    """Scenarios known (scenarios/suites/**.yaml), or the runs of a suite."""
+                                                          ".suite.yaml file)")] = None,
+             plugins: Annotated[bool, typer.Option("--plugins/--no-plugins", help="also import the modules that "
+                                                   "scenario files name, to check them (off: listing runs no code "
+                                                   "a file names)")] = False) -> None:
+    """Scenarios known (scenarios/suites/**.yaml), or the runs of a suite. Listing imports no module a scenario file
+    names unless --plugins is given."""
     from rigbench.scenarios.loader import load, scenario_names
 
     if suite is not None:
-        _list_suite(suite)
+        _list_suite(suite, plugins=plugins)
         return
     table = Table("scenario", "tags", "duration [s]", "description")
     for name in scenario_names():
         try:
-            spec = load(name)
+            spec = load(name, allow_plugins=plugins)
         except ScenarioError as exc:
             table.add_row(name, "", "", f"[red]invalid: {exc.field}: {exc.message}[/]")
             continue
@@ -75,7 +89,7 @@ def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios wit
     Console().print(table)
 
 
-def _list_suite(suite: str) -> None:
+def _list_suite(suite: str, *, plugins: bool) -> None:
     from rigbench.scenarios.batch import PlanError, expand, load_suite, suite_names, suite_path
     from rigbench.scenarios.loader import load
 
@@ -95,7 +109,7 @@ def _list_suite(suite: str) -> None:
         groups.setdefault((run.scenario, run.variant), []).append(run)
     for (scenario, variant), runs in groups.items():
         try:
-            duration = f"{load(runs[0].source, runs[0].overrides).duration_s:g}"
+            duration = f"{load(runs[0].source, runs[0].overrides, allow_plugins=plugins).duration_s:g}"
         except ScenarioError as exc:
             duration = f"[red]invalid: {exc.field}: {exc.message}[/]"
         table.add_row(scenario, variant or "-", ",".join(str(r.seed) for r in runs), duration,
@@ -103,22 +117,38 @@ def _list_suite(suite: str) -> None:
     Console().print(table)
 
 
-@app.command("run")
+@app.command("run", help=f"Run one scenario and write metrics.json (and the family's tables and figures) into "
+             f"--out. Note: {PLUGINS_HELP}.")
 def run_cmd(
     scenario: Annotated[str, typer.Argument(help="scenario name (drive/office_loop) or a YAML file")],
-    seed: Annotated[Optional[int], typer.Option(help="seed (default: the file's)")] = None,
-    out: Annotated[Optional[Path], typer.Option(help="output folder (default out/runs/<scenario>/seed_<n>)")] = None,
+    seed: Annotated[Optional[int], typer.Option(min=0, max=2**32 - 1, help="seed (default: the file's)")] = None,
+    out: Annotated[Optional[Path], typer.Option(help="output folder (default out/runs/<scenario>/seed_<n>); "
+                                                "must be new or empty")] = None,
     rerun: Annotated[Optional[Path], typer.Option("--rerun", help="write a Rerun recording (.rrd) here")] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a field: key.sub=value")] = None,
+    force: Annotated[bool, typer.Option("--force", help="replace a non-empty --out folder (and an existing "
+                                        "--rerun file) instead of refusing")] = False,
+    timeout: Annotated[Optional[float], typer.Option(min=0.001, help="seconds the run may take before it is "
+                                                     "stopped and recorded as an error (exit 3)")] = None,
+    plugins: Annotated[bool, typer.Option("--plugins/--no-plugins", help=PLUGINS_HELP)] = True,
 ) -> None:
-    """Run one scenario and write metrics.json."""
-    spec = _load_or_exit(scenario, set_)
-    from rigbench.scenarios.runner import run  # the simulator is imported only for valid input
+    from rigbench.scenarios.outputs import OutputPathError, check_output_dir, check_output_file, staged_dir
+
+    spec = _load_or_exit(scenario, set_, plugins=plugins)
     seed = spec.seed if seed is None else seed
     out = out or Path("out/runs") / spec.name / f"seed_{seed}"
+    try:  # every output is checked before the world is built: a bad path costs no simulation
+        check_output_dir(out, force=force)
+        if rerun is not None:
+            check_output_file(rerun, option="--rerun", force=force)
+    except OutputPathError as exc:
+        _bad_input(exc)
+    from rigbench.scenarios.runner import run  # the simulator is imported only for valid input
+
     console.print(f"running [bold]{spec.name}[/] seed {seed}: {spec.duration_s:g} s of sim time")
-    result = run(spec, seed=seed, out_dir=out, rerun_path=rerun, parameters=dict(
-        s.split("=", 1) for s in (set_ or [])))
+    with staged_dir(out) as stage, _deadline(timeout):
+        result = run(spec, seed=seed, out_dir=stage, rerun_path=rerun, parameters=dict(
+            s.split("=", 1) for s in (set_ or [])))
     table = Table("metric", "value", title=f"{spec.name} (seed {seed}): {result.status}")
     for k, v in result.metrics.items():
         table.add_row(k, f"{v:.4g}")
@@ -129,8 +159,36 @@ def run_cmd(
                         f"{', acceptable ' + c['acceptable'] if c['acceptable'] else ''}): {mark}")
     if result.error:
         console.print(f"[bold red]run failed:[/] {result.error}\n{result.traceback}")
-    console.print(f"wrote {out / 'metrics.json'}" + (f" and {rerun}" if rerun else ""))
+    wrote = [str(out / "metrics.json")]
+    if rerun is not None and result.status != "error" and rerun.is_file():
+        wrote.append(str(rerun))
+    elif rerun is not None:
+        console.print(f"[yellow]no complete recording:[/] the run failed before {rerun} was finished")
+    console.print(f"wrote {' and '.join(wrote)}")
     raise typer.Exit(result.exit_code)
+
+
+class RunTimeout(Exception):
+    """The run took longer than `rigbench run --timeout`."""
+
+
+@contextmanager
+def _deadline(timeout_s: float | None):
+    """Raise RunTimeout in the run after `timeout_s` of wall time (the runner records it as the run's error)."""
+    if timeout_s is None:
+        yield
+        return
+
+    def expire(signum, frame):  # noqa: ANN001 - a signal handler's signature
+        raise RunTimeout(f"the run took longer than --timeout {timeout_s:g} s")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, timeout_s)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 @app.command("batch")
@@ -145,13 +203,19 @@ def batch_cmd(
     address: Annotated[Optional[str], typer.Option(help="an existing Ray cluster (host:port or ray://...); "
                                                    "default: a local Ray on 127.0.0.1")] = None,
     out: Annotated[Optional[Path], typer.Option(help="output folder (default out/batch/<suite>)")] = None,
-    resume: Annotated[bool, typer.Option("--resume", help="skip runs whose metrics.json exists")] = False,
+    resume: Annotated[bool, typer.Option("--resume", help="skip runs whose metrics.json is current (same scenario "
+                                         "and rigbench version); re-run the others")] = False,
+    trusted_cluster: Annotated[bool, typer.Option("--trusted-cluster", help="allow an --address that is not this "
+                                                  "machine's loopback: the cluster is yours, has token authentication "
+                                                  "on and its ports are firewalled (README, Running a suite on a Ray "
+                                                  "cluster)")] = False,
     timeout: Annotated[Optional[float], typer.Option(min=0.001, help="seconds a run may take before it is killed "
                                                      "and recorded as an error")] = None,
 ) -> None:
     """Run many scenarios x seeds in parallel; write metrics.json per run, results table, summary.json, junit.xml.
 
-    Exit codes: 0 all passed, 1 a run failed its criteria, 3 a run errored or timed out, 2 bad input, 130 Ctrl-C.
+    Exit codes: 0 all passed, 1 a run failed its criteria, 3 a run errored or timed out, 2 bad input or another
+    batch on --out, 130 Ctrl-C, 143 SIGTERM.
     """
     from rigbench.scenarios.batch import ENGINES, PlanError, expand, parse_seeds, run_batch
     from rigbench.scenarios.batch.ray_engine import RayUnavailableError
@@ -161,6 +225,8 @@ def batch_cmd(
             raise PlanError(f"--engine {engine!r}: expected one of {', '.join(ENGINES)}")
         if address is not None and engine != "ray":
             raise PlanError("--address needs --engine ray")
+        if trusted_cluster and engine != "ray":
+            raise PlanError("--trusted-cluster needs --engine ray")
         plan = expand(targets, seeds=parse_seeds(seeds) if seeds is not None else None, overrides=set_ or [])
     except PlanError as exc:
         console.print(f"[bold red]error:[/] {exc}", highlight=False)
@@ -171,8 +237,8 @@ def batch_cmd(
                   f"workers -> {out}", highlight=False)
     try:
         outcome = run_batch(plan, out, engine=engine, workers=workers, timeout_s=timeout, address=address,
-                            resume=resume, console=console)
-    except (RayUnavailableError, ConnectionError) as exc:  # Ray not installed, not on loopback, cluster unreachable
+                            resume=resume, console=console, trusted_cluster=trusted_cluster)
+    except (RayUnavailableError, ConnectionError, PlanError) as exc:  # Ray refused or unreachable, --out locked  # Ray not installed, not on loopback, cluster unreachable
         console.print(f"[bold red]error:[/] {exc}", highlight=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     verdict = "interrupted" if outcome.interrupted else "done"
@@ -187,9 +253,16 @@ def snapshot_cmd(
     scenario: Annotated[str, typer.Argument(help="scenario name or YAML file")],
     out: Annotated[Path, typer.Option(help="PNG to write")] = Path("out/snapshot.png"),
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a field: key.sub=value")] = None,
+    plugins: Annotated[bool, typer.Option("--plugins/--no-plugins", help=PLUGINS_HELP)] = True,
 ) -> None:
     """Render one tick of every camera of a scenario into a labelled PNG."""
-    spec = _load_or_exit(scenario, set_)
+    spec = _load_or_exit(scenario, set_, plugins=plugins)
+    from rigbench.scenarios.outputs import OutputPathError, check_output_file
+
+    try:
+        check_output_file(out, option="--out", force=True)
+    except OutputPathError as exc:
+        _bad_input(exc)
     from rigbench.scenarios.snapshot import snapshot
 
     console.print(f"wrote {snapshot(spec, out)}")

@@ -1,8 +1,10 @@
-"""The gate commands of `rigbench`: check, baseline, report. `register(app)` adds them to the typer app.
+"""The gate commands of `rigbench`: check, baseline, report, schema. `register(app)` adds them to the typer app.
 
-Exit codes (README.md): 0 the check passed (or the file was written); 1 a regression or something missing;
-2 bad input (a DIR without summary.json, an unreadable baseline), with the file named.
+Exit codes (README.md): 0 the check passed (or the file was written); 1 a regression, something missing, or (unless
+--lenient) something the baseline does not have; 2 bad input (a DIR without summary.json, an unreadable or
+malformed baseline, summary, plan.json or metrics.json), with the file and the field named.
 With `check --json` the verdict list goes to stdout as JSON and the table to stderr, so the JSON can be piped.
+`rigbench schema baseline|summary` prints the JSON Schema of a baseline file or of a batch's summary.json.
 """
 
 from __future__ import annotations
@@ -14,10 +16,12 @@ from typing import Annotated, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from rigbench.scenarios.errors import EXIT_BAD_INPUT, EXIT_FAILED_CRITERIA, EXIT_PASSED
 
+SCHEMA_NAMES = ("baseline", "summary")
 _STYLE = {"ok": "green", "improved": "cyan", "REGRESSED": "bold red", "missing now": "bold red",
           "missing scenario": "bold red", "not in baseline": "yellow"}
 
@@ -37,29 +41,42 @@ def _console(*, stderr: bool) -> Console:
 
 
 def _bad_input(console: Console, exc: Exception) -> typer.Exit:
-    console.print(f"[bold red]error:[/] {exc}", highlight=False)
+    console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False)
     return typer.Exit(EXIT_BAD_INPUT)
 
 
 def register(app: typer.Typer) -> None:
-    """Add `check`, `baseline` and `report` to the rigbench command line."""
+    """Add `check`, `baseline`, `report` and `schema` to the rigbench command line."""
 
     @app.command("check")
     def check_cmd(
         batch_dir: Annotated[Path, typer.Argument(help="a batch directory (with summary.json)")],
         baseline: Annotated[Optional[Path], typer.Option(
             help="baseline file (default scenarios/baselines/<suite>.json)")] = None,
-        strict: Annotated[bool, typer.Option(help="fail on metrics or scenarios not in the baseline")] = False,
+        lenient: Annotated[bool, typer.Option(
+            "--lenient", help="for local exploration only: report scenarios and metrics the baseline does not have "
+            "without failing on them (strict is the default, and what CI runs; what is missing, regressed or NaN "
+            "fails either way)")] = False,
+        strict: Annotated[bool, typer.Option(
+            "--strict", help="deprecated, no effect: strict is the default (use --lenient to relax it)")] = False,
         json_out: Annotated[bool, typer.Option("--json", help="also print the verdicts as JSON on stdout")] = False,
     ) -> None:
-        """Compare a batch with a committed baseline; exit 1 on any regression or anything missing."""
-        from rigbench.scenarios.gate import GateInputError, check, default_baseline_path, gate_fails, load_baseline, \
-            load_summary
+        """Compare a batch with a committed baseline; exit 1 on any regression, anything missing, any NaN or inf
+        result, or (unless --lenient) anything the baseline does not have."""
+        from rigbench.scenarios.gate import VERDICT_NEW, GateInputError, check, default_baseline_path, \
+            failing_names, gate_fails, load_baseline, read_summary
 
         err = _console(stderr=True)
+        if strict and lenient:
+            err.print("[bold red]error:[/] --strict and --lenient contradict each other (--strict is the default "
+                      "and deprecated)", highlight=False)
+            raise typer.Exit(EXIT_BAD_INPUT)
+        if strict:
+            err.print("[yellow]note:[/] --strict is deprecated and has no effect: strict is the default",
+                      highlight=False)
         try:
-            summary = load_summary(batch_dir)
-            path = baseline or default_baseline_path(summary.get("suite"))
+            summary = read_summary(batch_dir)
+            path = baseline or default_baseline_path(summary.suite)
             if path is None:
                 raise GateInputError(str(batch_dir / "summary.json"), "suite",
                                      "the batch has no suite name: pass --baseline FILE")
@@ -68,28 +85,35 @@ def register(app: typer.Typer) -> None:
             raise _bad_input(err, exc) from None
         verdicts = check(summary, expected)
         table = Table("scenario", "metric", "baseline", "tolerance", "now", "delta", "worse", "verdict",
-                      title=f"{batch_dir} against {path}")
+                      title=escape(f"{batch_dir} against {path}"))
         for v in verdicts:
             style = _STYLE.get(v.verdict, "")
-            table.add_row(v.scenario, v.metric, _num(v.expected), _num(v.tolerance), _num(v.now), _num(v.delta),
-                          v.worse or "-", f"[{style}]{v.verdict}[/]" if style else v.verdict)
+            # Scenario keys hold "[variant]", which rich would take for markup and drop.
+            table.add_row(escape(v.scenario), escape(v.metric), _num(v.expected), _num(v.tolerance), _num(v.now),
+                          _num(v.delta), v.worse or "-", f"[{style}]{v.verdict}[/]" if style else v.verdict)
         (err if json_out else _console(stderr=False)).print(table)
-        errors = int(summary.get("errors") or 0)
-        if errors:
-            err.print(f"[yellow]note:[/] {errors} of {summary.get('runs', '?')} runs errored "
-                      f"(see {batch_dir / 'runs'}/*/metrics.json); their scenarios' pass_rate shows it.")
-        failed = gate_fails(verdicts, strict=strict)
+        for v in verdicts:
+            if v.note:
+                err.print(f"[yellow]note:[/] {escape(f'{v.scenario}:{v.metric}: {v.note}')}", highlight=False,
+                          soft_wrap=True)
+        if summary.errors:
+            err.print(f"[yellow]note:[/] {summary.errors} of {summary.runs} runs errored "
+                      f"(see {escape(str(batch_dir / 'runs'))}/*/metrics.json); their scenarios' pass_rate shows it.")
+        new = sum(v.verdict == VERDICT_NEW for v in verdicts)
+        if lenient and new:
+            err.print(f"[yellow]lenient:[/] {new} not in baseline, not failing (they fail without --lenient, as in "
+                      "CI)", highlight=False)
+        failed = gate_fails(verdicts, strict=not lenient)
         counts: dict[str, int] = {}
         for v in verdicts:
             counts[v.verdict] = counts.get(v.verdict, 0) + 1
         err.print(("[bold red]check failed[/]: " if failed else "[green]check passed[/]: ")
                   + ", ".join(f"{n} {k}" for k, n in sorted(counts.items())), highlight=False)
         if failed:
-            names = sorted({f"{v.scenario}:{v.metric}" for v in verdicts
-                            if v.failing or (strict and v.verdict == "not in baseline")})
-            err.print("failing: " + ", ".join(names), highlight=False, soft_wrap=True)
+            err.print("failing: " + escape(", ".join(failing_names(verdicts, strict=not lenient))), highlight=False,
+                      soft_wrap=True)
         if json_out:
-            print(json.dumps([v.to_json() for v in verdicts], indent=2))
+            print(json.dumps([v.to_json() for v in verdicts], indent=2, allow_nan=False))
         raise typer.Exit(EXIT_FAILED_CRITERIA if failed else EXIT_PASSED)
 
     @app.command("baseline")
@@ -114,9 +138,9 @@ def register(app: typer.Typer) -> None:
             raise _bad_input(err, exc) from None
         write_json(path, draft.doc)
         for item in draft.skipped:
-            err.print(f"[yellow]left out:[/] {item}", highlight=False)
+            err.print(f"[yellow]left out:[/] {escape(item)}", highlight=False)
         n = sum(len(m) for m in draft.doc["scenarios"].values())
-        err.print(f"wrote {path}: {len(draft.doc['scenarios'])} scenarios, {n} metrics", highlight=False)
+        err.print(f"wrote {escape(str(path))}: {len(draft.doc['scenarios'])} scenarios, {n} metrics", highlight=False)
 
     @app.command("report")
     def report_cmd(
@@ -132,7 +156,20 @@ def register(app: typer.Typer) -> None:
             path = write_report(batch_dir, out=out)
         except GateInputError as exc:
             raise _bad_input(err, exc) from None
-        err.print(f"wrote {path}", highlight=False)
+        err.print(f"wrote {escape(str(path))}", highlight=False)
+
+    @app.command("schema")
+    def schema_cmd(
+        name: Annotated[str, typer.Argument(help="which file: baseline or summary")],
+    ) -> None:
+        """Print the JSON Schema of a baseline file (`baseline`) or of a batch's summary.json (`summary`)."""
+        from rigbench.scenarios.batch.contract import json_schema
+
+        if name not in SCHEMA_NAMES:
+            _console(stderr=True).print(f"[bold red]error:[/] no schema {escape(repr(name))}; expected one of "
+                                        f"{', '.join(SCHEMA_NAMES)}", highlight=False)
+            raise typer.Exit(EXIT_BAD_INPUT)
+        print(json.dumps(json_schema(name), indent=2))
 
 
 __all__ = ["register"]

@@ -21,24 +21,34 @@ Decisions:
 - A baseline is not made from a batch with errored runs unless asked (`allow_errors`): it would expect the error.
 - A summary that says more runs were planned than finished (`planned` > `runs`, an interrupted batch) fails the
   check with a "(batch)" row: the missing seeds would otherwise shift the statistics silently.
-- A metric whose baseline mean is not finite (every run produced NaN) is left out of the baseline and reported by
-  `make_baseline`; the check then shows it as "not in baseline" if it reappears.
+- A baseline (contract.BaselineFile) holds finite numbers only and every scenario key has its pass_rate; one with
+  NaN / Infinity (a literal, or a number too large for a float), a tolerance that is not finite and >= 0, a bool or
+  string for a number, no scenarios, or a scenario without pass_rate is bad input (exit 2), file and field named.
+- A result that is NaN or inf is a regression: summary.json counts such values (`n_nonfinite`), and a metric with
+  any of them is "REGRESSED" (now = NaN, and a note says in how many runs), whether or not the baseline has it and
+  in lenient mode too. A metric that is not finite in some run is left out of a new baseline, and said.
+- Strict by default: a scenario key or metric of the batch that the baseline lacks fails ("not in baseline"), as
+  does one of the baseline that the batch lacks. `lenient` (`rigbench check --lenient`, for local exploration)
+  reports the new ones without failing; what is missing or not finite fails either way.
 - Verdicts: "ok"; "improved" (better by more than the tolerance: passes, but is said, so the baseline gets
-  refreshed); "REGRESSED" (worse by more than the tolerance, or NaN now where the baseline has a number);
-  "missing now" (in the baseline, absent from the batch); "missing scenario" (the whole scenario key is absent);
-  "not in baseline" (new metric or scenario: fails only in strict mode).
+  refreshed); "REGRESSED" (worse by more than the tolerance, or not a finite number now); "missing now" (in the
+  baseline, absent from the batch); "missing scenario" (the whole scenario key is absent); "not in baseline" (new
+  metric or scenario: fails unless lenient). `judge` never calls anything "improved" unless the baseline's expected
+  value and tolerance are finite numbers (a NaN expected value once made every pass rate "improved").
 """
 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from rigbench.scenarios import __version__
-from rigbench.scenarios.batch.contract import GateInputError, load_summary, read_json
+from rigbench.scenarios.batch.contract import BaselineFile, BatchSummary, GateInputError, MetricStats, \
+    ScenarioSummary, load_summary, read_model, read_summary
 from rigbench.scenarios.families import FAMILIES, FamilyRegistry
 from rigbench.scenarios.families.base import Worse
 
@@ -81,6 +91,7 @@ class Verdict:
     tolerance: float | None = None
     worse: Worse | None = None
     now: float | None = None
+    note: str | None = None  # why, where the verdict alone does not say it (NaN or inf in k of n runs)
 
     @property
     def delta(self) -> float | None:
@@ -96,50 +107,25 @@ class Verdict:
         delta = self.delta
         return {"scenario": self.scenario, "metric": self.metric, "verdict": self.verdict,
                 "expected": _json_number(self.expected), "tolerance": _json_number(self.tolerance),
-                "worse": self.worse, "now": _json_number(self.now), "delta": _json_number(delta)}
+                "worse": self.worse, "now": _json_number(self.now), "delta": _json_number(delta), "note": self.note}
 
 
 # ---------------------------------------------------------------------------------------------------- reading
 
 
 def load_baseline(path: Path) -> dict[str, dict[str, MetricBaseline]]:
-    """A baseline file as {scenario key: {metric: MetricBaseline}}.
+    """A baseline file as {scenario key: {metric: MetricBaseline}}, validated against contract.BaselineFile.
 
     Raises:
-      GateInputError: the file is absent, not JSON, or an entry lacks expected/tolerance/worse of the right type.
+      GateInputError: the file is absent, not strict JSON (NaN / Infinity), or of the wrong shape: no scenarios, a
+        scenario without pass_rate, an expected value or tolerance that is not a finite number (tolerance >= 0), a
+        `worse` other than higher / lower / both. The file and the field are named.
     """
-    path = Path(path)
-    doc = read_json(path, what="a baseline (write one with `rigbench baseline DIR --out FILE`)")
-    scenarios = doc.get("scenarios")
-    if not isinstance(scenarios, dict):
-        raise GateInputError(str(path), "scenarios", "expected a mapping of scenario key -> {metric: {...}}")
-    out: dict[str, dict[str, MetricBaseline]] = {}
-    for key, metrics in scenarios.items():
-        if not isinstance(metrics, dict):
-            raise GateInputError(str(path), f"scenarios.{key}", "expected a mapping of metric -> {expected, ...}")
-        out[key] = {}
-        for metric, entry in metrics.items():
-            field = f"scenarios.{key}.{metric}"
-            if not isinstance(entry, dict):
-                raise GateInputError(str(path), field, "expected {expected, tolerance, worse}")
-            expected, tolerance, worse = entry.get("expected"), entry.get("tolerance"), entry.get("worse")
-            if not _is_number(expected) or not _is_number(tolerance) or tolerance < 0:
-                raise GateInputError(str(path), field, f"expected and tolerance (>= 0) must be numbers, got "
-                                     f"expected={expected!r} tolerance={tolerance!r}")
-            if worse not in ("higher", "lower", "both"):
-                raise GateInputError(str(path), f"{field}.worse",
-                                     f"expected 'higher', 'lower' or 'both', got {worse!r}")
-            out[key][metric] = MetricBaseline(float(expected), float(tolerance), worse)
-    return out
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _as_float(value: Any) -> float:
-    """A summary number; null (how some writers spell NaN) becomes NaN."""
-    return float(value) if _is_number(value) else math.nan
+    model: BaselineFile = read_model(Path(path), BaselineFile,
+                                     what="a baseline (write one with `rigbench baseline DIR --out FILE`)")[1]
+    return {key: {metric: MetricBaseline(entry.expected, entry.tolerance, entry.worse)
+                  for metric, entry in scenario.metrics().items()}
+            for key, scenario in model.scenarios.items()}
 
 
 def _json_number(value: float | None) -> float | None:
@@ -179,9 +165,21 @@ class BaselineDraft:
     skipped: tuple[str, ...]
 
 
+def _nonfinite_note(stats: MetricStats) -> str | None:
+    """Why a metric has no number to compare, or None when it has one."""
+    if stats.n_nonfinite:
+        return f"NaN or inf in {stats.n_nonfinite} of {stats.n} runs"
+    if stats.mean is None:
+        return f"no finite mean over {stats.n} runs"
+    return None
+
+
 def make_baseline(batch_dir: Path, *, families: FamilyRegistry = FAMILIES,
                   allow_errors: bool = False) -> BaselineDraft:
     """A baseline from a batch: expected = the mean over seeds, tolerance from their spread.
+
+    A metric that was NaN or inf in any run is left out (and listed in `skipped`): a baseline cannot expect a
+    non-number, and the check fails on it until it is a number in every run.
 
     Args:
       batch_dir: a batch directory with summary.json.
@@ -189,45 +187,47 @@ def make_baseline(batch_dir: Path, *, families: FamilyRegistry = FAMILIES,
       allow_errors: make a baseline even though some runs errored (their pass rate is then what is expected).
 
     Raises:
-      GateInputError: no readable summary.json in batch_dir, or errored runs and not allow_errors.
+      GateInputError: no readable summary.json in batch_dir, no scenarios in it, or errored runs and not
+        allow_errors.
     """
-    summary = load_summary(batch_dir)
-    errors = int(summary.get("errors") or 0)
-    if errors and not allow_errors:
-        raise GateInputError(str(Path(batch_dir) / "summary.json"), "errors",
-                             f"{errors} runs errored (see runs/*/metrics.json); a baseline would expect that. Fix "
-                             "them and rerun the batch, or pass --allow-errors")
+    summary_path = str(Path(batch_dir) / "summary.json")
+    summary = read_summary(batch_dir)
+    if summary.errors and not allow_errors:
+        raise GateInputError(summary_path, "errors",
+                             f"{summary.errors} runs errored (see runs/*/metrics.json); a baseline would expect that. "
+                             "Fix them and rerun the batch, or pass --allow-errors")
+    if not summary.scenarios:
+        raise GateInputError(summary_path, "scenarios", "no scenario finished: a baseline would expect nothing")
     scenarios: dict[str, dict[str, Any]] = {}
     skipped: list[str] = []
-    for key in sorted(summary["scenarios"]):
-        entry = summary["scenarios"][key]
-        scorer = entry.get("scorer") if isinstance(entry.get("scorer"), str) else None
-        metrics: dict[str, Any] = {}
-        pass_rate = _as_float(entry.get(PASS_RATE))
-        if math.isfinite(pass_rate):
-            metrics[PASS_RATE] = {"expected": pass_rate, "tolerance": ABS_FLOOR, "worse": "lower"}
-        else:
-            skipped.append(f"{key}: {PASS_RATE} (no number in summary.json)")
-        for metric in sorted(entry.get("metrics", {})):
-            if is_timing_metric(metric, scorer, families=families) or metric == PASS_RATE:
+    for key in sorted(summary.scenarios):
+        entry = summary.scenarios[key]
+        metrics: dict[str, Any] = {PASS_RATE: {"expected": entry.pass_rate, "tolerance": ABS_FLOOR, "worse": "lower"}}
+        for metric in sorted(entry.metrics):
+            if is_timing_metric(metric, entry.scorer, families=families) or metric == PASS_RATE:
                 continue
-            stats = entry["metrics"][metric]
-            mean = _as_float(stats.get("mean")) if isinstance(stats, dict) else math.nan
-            if not math.isfinite(mean):
-                skipped.append(f"{key}: {metric} (mean is not a finite number)")
+            stats = entry.metrics[metric]
+            note = _nonfinite_note(stats)
+            if note is not None:
+                skipped.append(f"{key}: {metric} ({note}; the check fails on it until it is a number)")
                 continue
-            std = _as_float(stats.get("std"))
-            metrics[metric] = {"expected": mean, "tolerance": tolerance_for(expected=mean, std=std),
-                               "worse": worse_direction(metric, scorer, families=families)}
+            tolerance = tolerance_for(expected=stats.value, std=stats.std if stats.std is not None else math.nan)
+            if not math.isfinite(tolerance):
+                skipped.append(f"{key}: {metric} (its spread over seeds gives no finite tolerance)")
+                continue
+            metrics[metric] = {"expected": stats.value, "tolerance": tolerance,
+                               "worse": worse_direction(metric, entry.scorer, families=families)}
         scenarios[key] = metrics
-    doc = {"suite": summary.get("suite"), "created_from": str(batch_dir), "rigbench": __version__,
+    doc = {"suite": summary.suite, "created_from": str(batch_dir), "rigbench": __version__,
            "scenarios": scenarios}
+    BaselineFile.model_validate(doc)  # what load_baseline will read back (a failure here is a bug of this module)
     return BaselineDraft(doc, tuple(skipped))
 
 
 def default_baseline_path(suite: str | None) -> Path | None:
-    """scenarios/baselines/<suite>.json for a named suite."""
-    if not suite:
+    """scenarios/baselines/<suite>.json for a named suite; None for a name that is not one plain word (a summary's
+    suite is data: it must not pick a path outside baselines/)."""
+    if not suite or not re.fullmatch(r"[A-Za-z0-9_][A-Za-z0-9_.-]*", suite) or len(suite) > 64:
         return None
     return Path(__file__).resolve().parent / "baselines" / f"{suite}.json"
 
@@ -236,68 +236,91 @@ def default_baseline_path(suite: str | None) -> Path | None:
 
 
 def judge(metric_baseline: MetricBaseline, now: float) -> str:
-    """The verdict for one number against its baseline."""
-    if not math.isfinite(now):
-        return VERDICT_REGRESSED  # a metric that stopped being a number is broken, whichever way is worse
-    delta = now - metric_baseline.expected
-    tol = metric_baseline.tolerance
+    """The verdict for one number against its baseline.
+
+    Anything not finite is a regression: the number now, and (defensively: load_baseline refuses them) the
+    baseline's expected value or tolerance, against which no comparison holds, so nothing would be "ok" and
+    everything past the first test would have fallen through to "improved".
+    """
+    expected, tol, worse = metric_baseline.expected, metric_baseline.tolerance, metric_baseline.worse
+    if not (math.isfinite(now) and math.isfinite(expected) and math.isfinite(tol) and tol >= 0):
+        return VERDICT_REGRESSED
+    if worse not in ("higher", "lower", "both"):
+        return VERDICT_REGRESSED
+    delta = now - expected
     if abs(delta) <= tol:
         return VERDICT_OK
-    worse = metric_baseline.worse
     if worse == "both" or (worse == "higher" and delta > 0) or (worse == "lower" and delta < 0):
         return VERDICT_REGRESSED
-    return VERDICT_IMPROVED
+    if (worse == "higher" and delta < 0) or (worse == "lower" and delta > 0):
+        return VERDICT_IMPROVED
+    return VERDICT_REGRESSED  # unreachable for finite numbers; never "improved" by falling through
 
 
-def _current_metrics(entry: Mapping[str, Any]) -> dict[str, float]:
-    scorer = entry.get("scorer") if isinstance(entry.get("scorer"), str) else None
-    out = {metric: _as_float(stats.get("mean") if isinstance(stats, dict) else None)
-           for metric, stats in entry.get("metrics", {}).items() if not is_timing_metric(metric, scorer)}
-    if PASS_RATE in entry:
-        out[PASS_RATE] = _as_float(entry[PASS_RATE])
+def _current_metrics(entry: ScenarioSummary) -> dict[str, tuple[float, str | None]]:
+    """{metric: (the number now (NaN when not finite in some run), why it is NaN)} of a summary scenario entry."""
+    out = {metric: (stats.value, _nonfinite_note(stats))
+           for metric, stats in entry.metrics.items() if not is_timing_metric(metric, entry.scorer)}
+    out[PASS_RATE] = (entry.pass_rate, None)
     return out
 
 
-def check(summary: Mapping[str, Any], baseline: Mapping[str, Mapping[str, MetricBaseline]]) -> list[Verdict]:
-    """Every metric of every scenario on either side, with its verdict. Sorted by scenario key, then metric."""
+def _as_summary(summary: Mapping[str, Any] | BatchSummary) -> BatchSummary:
+    return summary if isinstance(summary, BatchSummary) else BatchSummary.model_validate(summary)
+
+
+def check(summary: Mapping[str, Any] | BatchSummary,
+          baseline: Mapping[str, Mapping[str, MetricBaseline]]) -> list[Verdict]:
+    """Every metric of every scenario on either side, with its verdict. Sorted by scenario key, then metric.
+
+    `summary` is load_summary's document (or the BatchSummary model); a metric not finite now is "REGRESSED"
+    whether or not the baseline has it.
+    """
+    summary = _as_summary(summary)
     verdicts: list[Verdict] = []
-    planned, finished = summary.get("planned"), summary.get("runs")
-    if _is_number(planned) and _is_number(finished) and planned > finished:
-        verdicts.append(Verdict(BATCH_ROW, "runs", VERDICT_MISSING_NOW, float(planned), 0.0, "lower",
-                                float(finished)))
-    now_scenarios: Mapping[str, Any] = summary["scenarios"]
-    for key in sorted(set(baseline) | set(now_scenarios)):
+    if summary.planned is not None and summary.planned > summary.runs:
+        verdicts.append(Verdict(BATCH_ROW, "runs", VERDICT_MISSING_NOW, float(summary.planned), 0.0, "lower",
+                                float(summary.runs), note=f"{summary.planned - summary.runs} planned runs did not "
+                                "finish"))
+    for key in sorted(set(baseline) | set(summary.scenarios)):
         expected = baseline.get(key)
-        current = _current_metrics(now_scenarios[key]) if key in now_scenarios else None
+        current = _current_metrics(summary.scenarios[key]) if key in summary.scenarios else None
         if current is None:
             verdicts += [Verdict(key, m, VERDICT_MISSING_SCENARIO, b.expected, b.tolerance, b.worse)
                          for m, b in sorted(expected.items())]
             if not expected:  # an empty baseline entry still names a scenario that must exist
                 verdicts.append(Verdict(key, "*", VERDICT_MISSING_SCENARIO))
             continue
-        if expected is None:
-            verdicts += [Verdict(key, m, VERDICT_NEW, now=v) for m, v in sorted(current.items())]
-            continue
+        expected = expected or {}
         for metric in sorted(set(expected) | set(current)):
             b = expected.get(metric)
-            if b is None:
-                verdicts.append(Verdict(key, metric, VERDICT_NEW, now=current[metric]))
-            elif metric not in current:
+            if metric not in current:
                 verdicts.append(Verdict(key, metric, VERDICT_MISSING_NOW, b.expected, b.tolerance, b.worse))
+                continue
+            now, note = current[metric]
+            if b is None:
+                verdict = VERDICT_REGRESSED if not math.isfinite(now) else VERDICT_NEW
+                verdicts.append(Verdict(key, metric, verdict, now=now, note=note))
             else:
-                now = current[metric]
-                verdicts.append(Verdict(key, metric, judge(b, now), b.expected, b.tolerance, b.worse, now))
+                verdicts.append(Verdict(key, metric, judge(b, now), b.expected, b.tolerance, b.worse, now, note))
     return verdicts
 
 
-def gate_fails(verdicts: Iterable[Verdict], *, strict: bool = False) -> bool:
-    """True when the check must exit 1: a regression, something missing, or (strict) something new."""
+def gate_fails(verdicts: Iterable[Verdict], *, strict: bool = True) -> bool:
+    """True when the check must exit 1: a regression, something missing, or (unless lenient: strict=False)
+    something new."""
     return any(v.failing or (strict and v.verdict == VERDICT_NEW) for v in verdicts)
+
+
+def failing_names(verdicts: Iterable[Verdict], *, strict: bool = True) -> list[str]:
+    """"scenario:metric" of every verdict that fails the check, sorted."""
+    return sorted({f"{v.scenario}:{v.metric}" for v in verdicts
+                   if v.failing or (strict and v.verdict == VERDICT_NEW)})
 
 
 __all__ = [
     "ABS_FLOOR", "REL_FLOOR", "STD_FACTOR", "PASS_RATE", "BATCH_ROW", "FAILING_VERDICTS",
     "GateInputError", "MetricBaseline", "Verdict", "BaselineDraft", "load_summary", "load_baseline",
-    "make_baseline", "check", "judge", "gate_fails", "tolerance_for", "worse_direction", "is_timing_metric",
-    "default_baseline_path",
+    "make_baseline", "check", "judge", "gate_fails", "failing_names", "read_summary", "tolerance_for",
+    "worse_direction", "is_timing_metric", "default_baseline_path",
 ]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
@@ -10,10 +11,13 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
+from rigbench.scenarios import yamlsafe
 from rigbench.scenarios.cameras import resolve_camera
 from rigbench.scenarios.errors import ScenarioError
 from rigbench.scenarios.families import FAMILIES, Family, FamilyRegistry, UnknownScorerError
+from rigbench.scenarios.families.base import LoadOptions
 from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.scenarios.yamlsafe import short_repr
 from rigbench.sim.assets import AssetError, scene_path
 from rigbench.sim.rig import RigConfig, RigConfigError
 
@@ -57,35 +61,60 @@ def _override_path(key: str) -> list[str | int]:
 
 def apply_overrides(data: dict[str, Any], overrides: Sequence[str], file: str) -> dict[str, Any]:
     """`key.sub=value` assignments (list items by index: `key[0].sub` or `key.0.sub`); the value is parsed as YAML
-    (numbers, lists, booleans)."""
+    (numbers, lists, booleans). An error names the override (`--set key=...`), not a line of the file."""
     for item in overrides:
-        if "=" not in item:
-            raise ScenarioError(file, item, "an override must look like key.subkey=value")
-        key, raw = item.split("=", 1)
+        where = f"--set {short_repr(item)[1:-1]}"
+        key, sep, raw = item.partition("=")
+        if not sep or not key.strip():
+            raise ScenarioError(file, where, "an override must look like key.subkey=value")
+        if any(not segment.strip() for segment in key.split(".")):
+            raise ScenarioError(file, where, "empty key between dots; an override must look like key.subkey=value")
         try:
             parts = _override_path(key)
         except ValueError:
-            raise ScenarioError(file, key, "list indices must be integers, as in key[0].sub") from None
+            raise ScenarioError(file, where, "list indices must be integers, as in key[0].sub") from None
+        try:
+            value = yamlsafe.load_text(raw)
+        except yaml.YAMLError as exc:
+            raise ScenarioError(file, where, f"the value is not valid YAML: {short_repr(str(exc))}") from None
         node: Any = data
         for part in parts[:-1]:
             if isinstance(part, int):
                 if not isinstance(node, list) or not -len(node) <= part < len(node):
-                    raise ScenarioError(file, key, f"no list item [{part}] to set a key inside")
+                    raise ScenarioError(file, where, f"no list item [{part}] to set a key inside")
                 node = node[part]
                 continue
             if not isinstance(node, dict):
-                raise ScenarioError(file, key, f"{part!r} is not a mapping, cannot set a key inside it")
+                raise ScenarioError(file, where, f"{part!r} is inside a {type(node).__name__}, not a mapping")
             child = node.get(part)
             if child is None:
                 child = node[part] = {}
             node = child
         last = parts[-1]
-        if isinstance(last, int) != isinstance(node, list):
-            raise ScenarioError(file, key, "an index needs a list, a name needs a mapping")
-        if isinstance(last, int) and not -len(node) <= last < len(node):
-            raise ScenarioError(file, key, f"no list item [{last}]")
-        node[last] = yaml.safe_load(raw)
+        if isinstance(last, int):
+            if not isinstance(node, list) or not -len(node) <= last < len(node):
+                raise ScenarioError(file, where, f"no list item [{last}] to set")
+        elif not isinstance(node, dict):
+            raise ScenarioError(file, where, f"cannot set {last!r} inside a {type(node).__name__}: not a mapping")
+        node[last] = value
     return data
+
+
+def _non_finite(value: Any, path: tuple[Any, ...] = ()) -> tuple[Any, ...] | None:
+    """The path of the first NaN or infinite number anywhere in the data, or None."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return path
+    if isinstance(value, dict):
+        items = value.items()
+    elif isinstance(value, (list, tuple)):
+        items = enumerate(value)
+    else:
+        return None
+    for key, child in items:
+        found = _non_finite(child, (*path, key))
+        if found is not None:
+            return found
+    return None
 
 
 def _scene_sites(scene: str) -> set[str]:
@@ -98,7 +127,7 @@ def _validation_error(file: str, exc: ValidationError, prefix: Sequence[Any] = (
     msg = err["msg"]
     if err["type"] == "extra_forbidden":
         msg = "unknown key"
-    return ScenarioError(file, _field([*prefix, *err["loc"]]), f"{msg} (got {err.get('input')!r})"[:400])
+    return ScenarioError(file, _field([*prefix, *err["loc"]]), f"{msg} (got {short_repr(err.get('input'))})")
 
 
 def _sections(spec: ScenarioSpec, family: Family, file: str) -> dict[str, Any]:
@@ -106,7 +135,7 @@ def _sections(spec: ScenarioSpec, family: Family, file: str) -> dict[str, Any]:
     raw = spec.sections
     for key in raw:
         if key not in family.sections:
-            raise ScenarioError(file, key, f"unknown key (got {raw[key]!r})"[:400]
+            raise ScenarioError(file, key, f"unknown key (got {short_repr(raw[key])})"
                                 + (f"; family {family.name!r} has sections {sorted(family.sections)}"
                                    if family.sections else ""))
     out: dict[str, Any] = {}
@@ -121,8 +150,12 @@ def _sections(spec: ScenarioSpec, family: Family, file: str) -> dict[str, Any]:
     return out
 
 
-def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRegistry = FAMILIES) -> ScenarioSpec:
+def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRegistry = FAMILIES,
+         allow_plugins: bool = True) -> ScenarioSpec:
     """A scenario file (or name) with `--set` overrides, validated: the common sections, then the family's.
+
+    With allow_plugins=False a file naming a module outside rigbench (a user's method) is refused without importing
+    it; with True that module is imported, which runs its code (as running a Python script that imports it would).
 
     Raises:
       ScenarioError: names the file, the field and what was expected (exit code 2 at the command line).
@@ -130,12 +163,22 @@ def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRe
     path = resolve(name_or_path)
     file = str(path)
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = yamlsafe.load_bytes(path.read_bytes())
+    except OSError as exc:
+        raise ScenarioError(file, "(file)", f"cannot be read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(file, "(file)", f"not UTF-8 text (byte {exc.start}: {exc.object[exc.start:exc.start + 1]!r})"
+                            ) from None
     except yaml.YAMLError as exc:
-        raise ScenarioError(file, "(yaml)", f"not valid YAML: {exc}") from None
+        raise ScenarioError(file, "(yaml)", f"not valid YAML: {short_repr(str(exc))}") from None
+    if data is None:
+        data = {}
     if not isinstance(data, dict):
         raise ScenarioError(file, "(top level)", "expected a mapping of fields")
     data = apply_overrides(data, overrides, file)
+    bad = _non_finite(data)
+    if bad is not None:
+        raise ScenarioError(file, _field(bad), "NaN and infinite numbers are not allowed")
     try:
         spec = ScenarioSpec.model_validate(data)
     except ValidationError as exc:
@@ -146,7 +189,7 @@ def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRe
         raise ScenarioError(file, "scorer", str(exc)) from None
     spec = spec.with_sections(_sections(spec, family, file))
     _check_semantics(spec, file, family)
-    family.validate(spec, file)
+    family.validate(spec, file, LoadOptions(allow_plugins=allow_plugins))
     _check_people(spec, file)
     return spec
 

@@ -15,9 +15,24 @@ import json
 import re
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, Strict, field_validator, model_validator
 
 from rigbench.sim.rig import UNIT_NAMES
+
+# Strict scalar types: a number must be written as a number (`"2"` and `true` are refused; an int is a valid Float).
+Float = Annotated[float, Strict()]
+Int = Annotated[int, Strict()]
+Bool = Annotated[bool, Strict()]
+# Bounds from physics, so that no field can ask for an absurd world: positions within a 1 km square, angles within a
+# turn either way, durations and times within the longest scenario (one hour).
+Coord = Annotated[float, Strict(), Field(ge=-1000.0, le=1000.0)]
+Angle = Annotated[float, Strict(), Field(ge=-360.0, le=360.0)]
+Seconds = Annotated[float, Strict(), Field(ge=0.0, le=3600.0)]
+MAX_STEPS = 2_000_000  # physics steps per run: 3600 s at the default 2 ms is 1.8 million
+# Names become folder names (out/runs/<name>/...): path segments of letters, digits, `_ . -`, none starting with a
+# dot (so no `..`), never absolute, at most 128 characters.
+NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.-]*(/[A-Za-z0-9_][A-Za-z0-9_.-]*)*$"
+SCENE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_-]*$")
 
 _COMPARISON = re.compile(r"^\s*(<=|>=|<|>|==)\s*(-?\d+(\.\d*)?([eE][-+]?\d+)?)\s*$")
 
@@ -27,56 +42,65 @@ class _Strict(BaseModel):
 
 
 class WorldSpec(_Strict):
-    scene: str = "office"
+    scene: str = Field("office", description="a scene of scenes/ by name, or an absolute path to an MJCF file")
     robot: Literal["patrolbot", "pioneer3dx"] | None = "patrolbot"
-    spawn: tuple[float, float, float] | None = Field(None, description="x_m, y_m, yaw_deg; default: the scene's spawn site")
-    timestep_s: float = Field(0.002, gt=0, le=0.01)
+    spawn: tuple[Coord, Coord, Angle] | None = Field(None, description="x_m, y_m, yaw_deg; default: the scene's spawn site")
+    timestep_s: Float = Field(0.002, ge=1e-4, le=0.01)
+
+    @field_validator("scene")
+    @classmethod
+    def _scene_inside_scenes(cls, value: str) -> str:
+        # A name stays inside the project's scenes/; anything else must be said explicitly, as an absolute path.
+        if SCENE_NAME.match(value) or (value.startswith("/") and value.endswith(".xml") and "/../" not in value):
+            return value
+        raise ValueError("expected a scene name of scenes/ (letters, digits, _ and -) or an absolute path to an "
+                         ".xml file")
 
 
 class RigSpec(_Strict):
     units: tuple[Literal[UNIT_NAMES], ...] = ("front", "back", "left", "right")  # type: ignore[valid-type]
-    width_px: int = Field(320, ge=16, le=1280)
-    height_px: int = Field(240, ge=16, le=960)
-    focal_px: float = Field(247.0, gt=0)
-    baseline_m: float = Field(0.150, gt=0)
-    rate_hz: float = Field(20.0, gt=0, le=60)
+    width_px: Int = Field(320, ge=16, le=1280)
+    height_px: Int = Field(240, ge=16, le=960)
+    focal_px: Float = Field(247.0, gt=0, le=10000)
+    baseline_m: Float = Field(0.150, gt=0, le=2.0)
+    rate_hz: Float = Field(20.0, gt=0, le=60)
     depth_model: Literal["ideal", "noisy", "stereo"] = "ideal"
     depth_units: tuple[Literal[UNIT_NAMES], ...] = ("front",)  # type: ignore[valid-type]
-    max_depth_streams: int = Field(2, ge=0, le=5)
-    right_images: bool = False
-    ultrasonic: bool = True
+    max_depth_streams: Int = Field(2, ge=0, le=5)
+    right_images: Bool = False
+    ultrasonic: Bool = True
 
 
 class CameraEntry(_Strict):
     """A camera besides the rig: a device preset, or given in full."""
 
-    name: str
+    name: str = Field(pattern=r"^[A-Za-z0-9_][A-Za-z0-9_-]*$", max_length=64)
     preset: Literal["xtion", "floor_camera", "ptz_vcc50i"] | None = None
     floor_preset: Literal["near", "far"] = "near"
-    mount: str = "world"
-    width_px: int = Field(320, ge=16, le=1920)
-    height_px: int = Field(240, ge=16, le=1080)
-    hfov_deg: float = Field(60.0, gt=0, lt=180)
-    rate_hz: float = Field(30.0, gt=0, le=120)
+    mount: str = Field("world", pattern=r"^[A-Za-z0-9_][A-Za-z0-9_/-]*$", max_length=128)
+    width_px: Int = Field(320, ge=16, le=1920)
+    height_px: Int = Field(240, ge=16, le=1080)
+    hfov_deg: Float = Field(60.0, gt=0, lt=180)
+    rate_hz: Float = Field(30.0, gt=0, le=120)
     kind: Literal["grey", "rgb"] = "rgb"
-    depth: bool = False
-    pos_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    yaw_deg: float = 0.0
-    pitch_deg: float = 0.0
+    depth: Bool = False
+    pos_m: tuple[Coord, Coord, Coord] = (0.0, 0.0, 0.0)
+    yaw_deg: Angle = 0.0
+    pitch_deg: Float = Field(0.0, ge=-90, le=90)
 
 
 class MotionSpec(_Strict):
     """How the robot moves. `waypoints` is a list of (x, y) or a site-name prefix of the scene ("loop_")."""
 
     kind: Literal["stand", "waypoints", "velocity"] = "stand"
-    waypoints: list[tuple[float, float]] | str | None = None
-    loop: bool = False
-    speed_m_s: float = Field(0.4, gt=0, le=2.2)
-    v_m_s: float = 0.0
-    omega_rad_s: float = 0.0
-    tolerance_m: float = Field(0.15, gt=0)
+    waypoints: list[tuple[Coord, Coord]] | str | None = Field(None, max_length=10_000)
+    loop: Bool = False
+    speed_m_s: Float = Field(0.4, gt=0, le=2.2)
+    v_m_s: Float = Field(0.0, ge=-2.2, le=2.2)  # ARIA's absolute limits: 2.2 m/s, 500 deg/s
+    omega_rad_s: Float = Field(0.0, ge=-8.73, le=8.73)
+    tolerance_m: Float = Field(0.15, gt=0, le=5.0)
     # (start_s, duration_s): the robot stands still for a while, e.g. paper 000's 2 s stop at an obstruction.
-    pauses: tuple[tuple[float, float], ...] = ()
+    pauses: tuple[tuple[Seconds, Seconds], ...] = Field((), max_length=1000)
 
     @model_validator(mode="after")
     def _needs_waypoints(self) -> "MotionSpec":
@@ -88,24 +112,24 @@ class MotionSpec(_Strict):
 
 
 class OdometrySpec(_Strict):
-    ticks_per_rev: int | None = Field(None, gt=0, description="default: the robot's")
-    scale_error_left: float = 0.0
-    scale_error_right: float = 0.0
-    slip_sigma: float = Field(0.0, ge=0)
-    rate_hz: float = Field(50.0, gt=0, le=1000)
+    ticks_per_rev: Int | None = Field(None, gt=0, le=10_000_000, description="default: the robot's")
+    scale_error_left: Float = Field(0.0, gt=-0.5, lt=0.5)
+    scale_error_right: Float = Field(0.0, gt=-0.5, lt=0.5)
+    slip_sigma: Float = Field(0.0, ge=0, le=0.5)
+    rate_hz: Float = Field(50.0, gt=0, le=1000)
 
 
 class SensorsSpec(_Strict):
-    laser: bool = False
-    laser_rate_hz: float = Field(10.0, gt=0)
-    sonar: bool = False
-    sonar_rate_hz: float = Field(10.0, gt=0)
-    grey_noise_sigma: float = Field(1.0, ge=0)
-    segmentation: bool = False
+    laser: Bool = False
+    laser_rate_hz: Float = Field(10.0, gt=0, le=100)
+    sonar: Bool = False
+    sonar_rate_hz: Float = Field(10.0, gt=0, le=100)
+    grey_noise_sigma: Float = Field(1.0, ge=0, le=64)
+    segmentation: Bool = False
 
 
 # -- people: a script of actions, each a mapping with `do:` naming it ------------------------------------------------
-XY = Union[tuple[float, float], str]  # a point on the floor, or the name of a site of the scene
+XY = Union[tuple[Coord, Coord], str]  # a point on the floor, or the name of a site of the scene
 
 
 class WalkSpec(_Strict):
@@ -114,8 +138,8 @@ class WalkSpec(_Strict):
     do: Literal["walk"]
     to: XY | None = None
     to_camera: str | None = Field(None, description="a camera sensor name (front/left) or a rig unit (front)")
-    distance_m: float = Field(0.6, gt=0, description="with to_camera: stop this far in front of the lens")
-    speed_m_s: float = Field(1.2, gt=0, le=6.0)
+    distance_m: Float = Field(0.6, gt=0, le=10, description="with to_camera: stop this far in front of the lens")
+    speed_m_s: Float = Field(1.2, gt=0, le=6.0)
 
     @model_validator(mode="after")
     def _one_target(self) -> "WalkSpec":
@@ -126,19 +150,19 @@ class WalkSpec(_Strict):
 
 class StandSpec(_Strict):
     do: Literal["stand"]
-    duration_s: float = Field(gt=0)
+    duration_s: Float = Field(gt=0, le=3600)
 
 
 class TurnSpec(_Strict):
     do: Literal["turn"]
-    yaw_deg: float | None = None
+    yaw_deg: Angle | None = None
     face_camera: str | None = None
-    rate_deg_s: float = Field(90.0, gt=0)
+    rate_deg_s: Float = Field(90.0, gt=0, le=1000)
 
 
 class RaiseHandSpec(_Strict):
     do: Literal["raise_hand"]
-    duration_s: float = Field(gt=0)
+    duration_s: Float = Field(gt=0, le=3600)
     side: Literal["left", "right"] = "right"
 
 
@@ -147,25 +171,25 @@ class CoverLensSpec(_Strict):
 
     do: Literal["cover_lens"]
     camera: str
-    duration_s: float = Field(gt=0)
-    distance_m: float = Field(0.03, gt=0, le=0.5)
+    duration_s: Float = Field(gt=0, le=3600)
+    distance_m: Float = Field(0.03, gt=0, le=0.5)
 
 
 class WaitUntilSpec(_Strict):
     do: Literal["wait_until"]
-    t_s: float = Field(ge=0)
+    t_s: Seconds
 
 
 class LoiterSpec(_Strict):
     do: Literal["loiter"]
-    duration_s: float = Field(gt=0)
-    radius_m: float = Field(1.0, gt=0)
-    speed_m_s: float = Field(0.5, gt=0)
+    duration_s: Float = Field(gt=0, le=3600)
+    radius_m: Float = Field(1.0, gt=0, le=50)
+    speed_m_s: Float = Field(0.5, gt=0, le=6.0)
 
 
 class FallSpec(_Strict):
     do: Literal["fall"]
-    duration_s: float = Field(1.0, gt=0)
+    duration_s: Float = Field(1.0, gt=0, le=60)
 
 
 class PickSpec(_Strict):
@@ -176,7 +200,7 @@ class PickSpec(_Strict):
 class PlaceSpec(_Strict):
     do: Literal["place"]
     to: XY
-    height_m: float = Field(0.8, ge=0)
+    height_m: Float = Field(0.8, ge=0, le=3)
 
 
 ActionSpec = Annotated[Union[WalkSpec, StandSpec, TurnSpec, RaiseHandSpec, CoverLensSpec, WaitUntilSpec, LoiterSpec,
@@ -186,9 +210,9 @@ ActionSpec = Annotated[Union[WalkSpec, StandSpec, TurnSpec, RaiseHandSpec, Cover
 class PersonSpec(_Strict):
     name: str = Field(pattern=r"^[A-Za-z0-9_]+$")
     start: XY
-    start_yaw_deg: float = 0.0
-    start_s: float = Field(0.0, ge=0, description="the script starts then (standing still before)")
-    height_m: float = Field(1.75, gt=1.0, lt=2.2)
+    start_yaw_deg: Angle = 0.0
+    start_s: Float = Field(0.0, ge=0, le=3600, description="the script starts then (standing still before)")
+    height_m: Float = Field(1.75, gt=1.0, lt=2.2)
     actions: tuple[ActionSpec, ...] = ()
 
 
@@ -196,8 +220,8 @@ class PeopleSpec(_Strict):
     persons: tuple[PersonSpec, ...] = ()
     # The seed moves every person's start and stretches their speeds a little, so that no method passes by the luck
     # of one timing: start_s += U(-timing_jitter_s, +timing_jitter_s); speeds *= 1 + U(-speed_jitter, +speed_jitter).
-    timing_jitter_s: float = Field(0.0, ge=0)
-    speed_jitter: float = Field(0.0, ge=0, lt=0.5)
+    timing_jitter_s: Float = Field(0.0, ge=0, le=60)
+    speed_jitter: Float = Field(0.0, ge=0, lt=0.5)
 
 
 class CriterionSpec(_Strict):
@@ -220,21 +244,21 @@ class RecordSpec(_Strict):
 
     # Sensor depth is noisy and compresses poorly: it and the segmentation are logged at a fraction of the image rate
     # so that a 60 s run stays in the tens of megabytes.
-    image_every: int = Field(4, ge=1, description="log every n-th camera frame")
-    depth_every: int = Field(4, ge=1, description="of the logged frames, every n-th gets its depth")
-    segmentation: bool = True
-    segmentation_every: int = Field(4, ge=1, description="of the logged frames, every n-th gets its segmentation")
+    image_every: Int = Field(4, ge=1, le=10_000, description="log every n-th camera frame")
+    depth_every: Int = Field(4, ge=1, le=10_000, description="of the logged frames, every n-th gets its depth")
+    segmentation: Bool = True
+    segmentation_every: Int = Field(4, ge=1, le=10_000, description="of the logged frames, every n-th gets its segmentation")
 
 
 class ScenarioSpec(BaseModel):
     # Family sections arrive as extra keys (see the module docstring); everything else is strict.
     model_config = ConfigDict(extra="allow", frozen=True)
 
-    name: str
-    description: str = ""
+    name: str = Field(pattern=NAME_PATTERN, max_length=128)
+    description: str = Field("", max_length=10_000)
     tags: tuple[str, ...] = ()
-    duration_s: float = Field(gt=0, le=3600)
-    seed: int = 0
+    duration_s: Float = Field(gt=0, le=3600)
+    seed: Int = Field(0, ge=0, lt=2**32)
     world: WorldSpec = WorldSpec()
     rig: RigSpec | None = RigSpec()
     cameras: tuple[CameraEntry, ...] = ()
@@ -245,6 +269,13 @@ class ScenarioSpec(BaseModel):
     scorer: str = Field("drive", description="the scorer, which names the family (rigbench list --scorers)")
     criteria: tuple[CriterionSpec, ...] = ()
     record: RecordSpec = RecordSpec()
+
+    @model_validator(mode="after")
+    def _bounded_run(self) -> "ScenarioSpec":
+        steps = self.duration_s / self.world.timestep_s
+        if steps > MAX_STEPS:
+            raise ValueError(f"duration_s / world.timestep_s = {steps:.0f} physics steps; at most {MAX_STEPS}")
+        return self
 
     @property
     def sections(self) -> dict[str, Any]:

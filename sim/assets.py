@@ -33,7 +33,8 @@ def robots_dir() -> Path:
 
 
 def scene_path(name: str) -> Path:
-    path = scenes_dir() / f"{name}.xml"
+    """A scene by name (scenes/<name>.xml), or an MJCF file given by absolute path."""
+    path = Path(name) if Path(name).is_absolute() else scenes_dir() / f"{name}.xml"
     if not path.is_file():
         raise AssetError(f"no scene {name!r} (looked for {path}); known scenes: {known_scenes()}")
     return path

@@ -9,7 +9,11 @@ from rigbench.algorithms.camera_selection.base import (
     SegmentSelection,
     Selection,
     SelectionPolicy,
+    check_params,
+    is_builtin,
     load_policy,
+    module_of,
+    policy_factory,
     resolve_factory,
 )
 from rigbench.algorithms.camera_selection.baselines import KeepMain, MostFeatures, MostFeaturesParams
@@ -30,6 +34,10 @@ __all__ = [
     "SelectionPolicy",
     "VelocityMapParams",
     "VelocityMapSelector",
+    "check_params",
+    "is_builtin",
     "load_policy",
+    "module_of",
+    "policy_factory",
     "resolve_factory",
 ]

@@ -39,6 +39,7 @@ same frames give the same selections.
 from __future__ import annotations
 
 import importlib
+import inspect
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
@@ -91,16 +92,42 @@ PolicyFactory = Callable[..., SelectionPolicy]
 
 
 _OLD_ROOTS = frozenset({"algorithms"})
+_FACTORY_MARK = "__rigbench_policy_factory__"
 
 
-def resolve_factory(path: str) -> PolicyFactory:
-    """The callable named by `package.module:callable` (the attribute may be dotted: `module:Class.build`)."""
-    module_name, sep, attr_path = path.partition(":")
-    if not sep or not module_name or not attr_path:
-        raise PolicyLoadError(f"policy path {path!r} must look like 'package.module:callable'")
+def policy_factory(function: Callable[..., SelectionPolicy]) -> Callable[..., SelectionPolicy]:
+    """Marks a function as one that builds a SelectionPolicy, so that a scenario may name it by import path (a
+    class with reset() and step() needs no mark). Nothing else that is callable is ever called: a path such as
+    `os:system` names no policy and is refused before anything runs."""
+    setattr(function, _FACTORY_MARK, True)
+    return function
+
+
+def module_of(path: str) -> str:
+    """The module an import path `package.module:attribute` names (old `algorithms.` paths are `rigbench.` ones)."""
+    module_name = path.partition(":")[0]
     if module_name.split(".")[0] in _OLD_ROOTS:
         # Scenario files written before the package was one (`algorithms.camera_selection:KeepMain`) still load.
         module_name = f"rigbench.{module_name}"
+    return module_name
+
+
+def is_builtin(path: str) -> bool:
+    """Whether the path names a method of this package (rigbench.algorithms), not a user's plugin module."""
+    return module_of(path).split(".")[:2] == ["rigbench", "algorithms"]
+
+
+def resolve_factory(path: str) -> PolicyFactory:
+    """The policy class (or marked factory) named by `package.module:Class` (the attribute may be dotted).
+
+    Importing the module runs its top-level code, as importing any Python module does; nothing the module defines is
+    called here. The target must be a class with reset() and step() methods, or a function marked with
+    @policy_factory: anything else (a builtin, a module, an arbitrary function) is refused.
+    """
+    module_name, sep, attr_path = path.partition(":")
+    if not sep or not module_name or not attr_path:
+        raise PolicyLoadError(f"policy path {path!r} must look like 'package.module:Class'")
+    module_name = module_of(path)
     try:
         target: Any = importlib.import_module(module_name)
     except ImportError as err:
@@ -110,9 +137,26 @@ def resolve_factory(path: str) -> PolicyFactory:
             target = getattr(target, attr)
         except AttributeError:
             raise PolicyLoadError(f"policy path {path!r}: {module_name!r} has no attribute {attr_path!r}") from None
-    if not callable(target):
-        raise PolicyLoadError(f"policy path {path!r} names a {type(target).__name__}, not a callable")
-    return target
+    if inspect.isclass(target):
+        missing = [m for m in ("reset", "step") if not callable(getattr(target, m, None))]
+        if missing:
+            raise PolicyLoadError(f"policy path {path!r} names class {target.__name__}, which has no "
+                                  f"{' and no '.join(m + '()' for m in missing)}: not a policy class (a "
+                                  "SelectionPolicy has reset() and step())")
+        return target
+    if inspect.isfunction(target) and getattr(target, _FACTORY_MARK, False):
+        return target
+    raise PolicyLoadError(f"policy path {path!r} names a {type(target).__name__}, not a policy class (with reset() "
+                          "and step()) or a function marked @policy_factory; nothing was called")
+
+
+def check_params(path: str, params: Mapping[str, Any] | None = None) -> None:
+    """Checks that `params` fit the named policy's constructor, without calling it (no user code runs)."""
+    factory = resolve_factory(path)
+    try:
+        inspect.signature(factory).bind(**dict(params or {}))
+    except TypeError as err:
+        raise PolicyLoadError(f"policy {path!r} does not take params {sorted(params or {})}: {err}") from None
 
 
 def load_policy(path: str, params: Mapping[str, Any] | None = None) -> SelectionPolicy:

@@ -5,13 +5,21 @@ one task without breaking the pool. Here each worker is a spawn Process with its
 (never fork after GL: a forked child of a process that made a GL context hangs); a worker that overruns is killed
 and replaced, a worker that dies is recorded and replaced, and the others go on. Workers live for many runs, so the ~1 s of importing
 mujoco, dm_control and OpenCV is paid once per worker, not once per run.
+
+Workers die with the batch: each asks Linux for SIGKILL when its parent dies (prctl PR_SET_PDEATHSIG), and a
+thread in it polls os.getppid() as well (other systems, and the moment before the prctl), so a batch killed by
+SIGKILL leaves no worker rendering on under PID 1. Workers ignore SIGINT and SIGTERM: a terminal's Ctrl-C or a
+`kill` of the whole process group reaches the parent, which stops them and keeps what finished.
 """
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing as mp
 import os
 import signal
+import sys
+import threading
 import time
 import traceback
 from collections import deque
@@ -24,10 +32,12 @@ from typing import Any, Protocol
 from rigbench.scenarios.atomic import write_json
 from rigbench.scenarios.batch.plan import PlannedRun
 from rigbench.scenarios.batch.contract import METRICS_FILE
-from rigbench.scenarios.batch.task import error_document, execute_run, prepare_worker
+from rigbench.scenarios.batch.task import error_document, execute_run, prepare_worker, scenario_hash
 
 OnResult = Callable[[PlannedRun, dict[str, Any]], None]
 _STOP_GRACE_S = 2.0
+_PARENT_POLL_S = 0.5
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 class Engine(Protocol):
@@ -39,15 +49,51 @@ def run_dir(out_dir: Path, run: PlannedRun) -> Path:
     return Path(out_dir) / "runs" / run.run_id
 
 
-def record_error(out_dir: Path, run: PlannedRun, error: str, tb: str | None, *, wall_s: float) -> dict[str, Any]:
-    doc = error_document(run, error, tb, wall_s=wall_s)
+def record_error(out_dir: Path, run: PlannedRun, error: str, tb: str | None, *, wall_s: float,
+                 of_the_run: bool = True) -> dict[str, Any]:
+    """Write and return the error metrics.json of a run that never reported (timeout, a worker that died).
+
+    of_the_run: the error is the run's own (a timeout, a crash while it ran): the document carries the scenario's
+      hash, so `--resume` keeps it while the scenario is unchanged. False for errors of the machine (no worker could
+      start): `--resume` runs those again.
+    """
+    digest = (scenario_hash(run) or "") if of_the_run else ""
+    doc = error_document(run, error, tb, wall_s=wall_s, scenario_hash=digest)
     write_json(run_dir(out_dir, run) / METRICS_FILE, doc)
     return doc
 
 
-def _worker_main(conn: Connection, render_threads: int) -> None:
-    # Ctrl-C reaches the whole process group; the parent decides what stops (and keeps what finished).
+def die_with_parent(parent_pid: int) -> None:
+    """Make this process die when `parent_pid` (its parent) does: PR_SET_PDEATHSIG on Linux, and a polling thread.
+
+    The kernel sends the signal when the *thread* that started this process exits: LocalEngine.execute starts
+    and stops its workers within one call, so that thread outlives them. The getppid() poll covers the rest:
+    systems without prctl, and a parent that died before the prctl took effect.
+    """
+    if sys.platform.startswith("linux"):
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):
+            pass  # no prctl: the poll alone
+    if os.getppid() != parent_pid:  # the parent died before the prctl took effect
+        os._exit(1)
+
+    def watch() -> None:
+        while True:
+            time.sleep(_PARENT_POLL_S)
+            if os.getppid() != parent_pid:
+                os._exit(1)  # no cleanup: the parent that would have kept the result is gone
+
+    threading.Thread(target=watch, name="rigbench-parent-watch", daemon=True).start()
+
+
+def _worker_main(conn: Connection, render_threads: int, parent_pid: int) -> None:
+    die_with_parent(parent_pid)  # first: a worker must never outlive its batch
+    # Ctrl-C reaches the whole process group, and so does a `kill` of the group (systemd, a CI runner): the parent
+    # decides what stops (and keeps what finished). A worker that died of the signal would be a recorded error.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     prepare_worker(render_threads)
     conn.send(("ready", None))
     while True:
@@ -86,7 +132,8 @@ class LocalEngine:
 
     def _spawn(self) -> _Worker:
         parent, child = self._ctx.Pipe(duplex=True)
-        process = self._ctx.Process(target=_worker_main, args=(child, self.render_threads), daemon=True, name="rigbench-worker")
+        process = self._ctx.Process(target=_worker_main, args=(child, self.render_threads, os.getpid()), daemon=True,
+                                    name="rigbench-worker")
         process.start()
         child.close()
         return _Worker(process, parent)
@@ -120,7 +167,8 @@ class LocalEngine:
                     while pending:
                         run = pending.popleft()
                         on_result(run, record_error(out_dir, run, "worker process failed to start (it exited "
-                                                    "while importing the simulator)", None, wall_s=0.0))
+                                                    "while importing the simulator)", None, wall_s=0.0,
+                                                    of_the_run=False))
         finally:
             _stop(pool)
 
@@ -169,7 +217,8 @@ def _kill(w: _Worker) -> None:
 
 
 def _stop(pool: list[_Worker]) -> None:
-    """Ask idle workers to exit; terminate busy ones (Ctrl-C, or an error in the parent)."""
+    """Ask idle workers to exit; kill busy ones (Ctrl-C, SIGTERM, or an error in the parent): their runs are
+    abandoned and leave no result, and workers ignore SIGTERM."""
     for w in pool:
         if w.conn.closed:
             continue
@@ -177,7 +226,7 @@ def _stop(pool: list[_Worker]) -> None:
             if w.run is None:
                 w.conn.send(None)
             else:
-                w.process.terminate()
+                w.process.kill()
         except (BrokenPipeError, OSError):
             pass
     deadline = time.monotonic() + _STOP_GRACE_S

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from types import TracebackType
 from typing import Any
 
@@ -9,13 +10,21 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 
-class BatchProgress:
-    """Context manager; call `update(run_id, doc)` once per finished run."""
+_STALE_LISTED = 10
 
-    def __init__(self, total: int, *, skipped: int = 0, console: Console | None = None,
-                 enabled: bool = True) -> None:
+
+class BatchProgress:
+    """Context manager; call `update(run_id, doc)` once per finished run.
+
+    stale: (run_id, reason) of the results `--resume` found but runs again (another scenario or rigbench version,
+      a malformed metrics.json); said once at the start, with the reasons.
+    """
+
+    def __init__(self, total: int, *, skipped: int = 0, stale: Sequence[tuple[str, str]] = (),
+                 console: Console | None = None, enabled: bool = True) -> None:
         self.console = console or Console(stderr=True)
         self.total, self.skipped, self.enabled = total, skipped, enabled
+        self.stale = list(stale)
         self.done = self.failed = self.errors = 0
         self._progress: Progress | None = None
         self._task: Any = None
@@ -23,6 +32,11 @@ class BatchProgress:
     def __enter__(self) -> "BatchProgress":
         if self.enabled and self.skipped:
             self.console.print(f"resuming: {self.skipped} runs already have a result", highlight=False)
+        if self.enabled and self.stale:
+            listed = "; ".join(f"{run_id} ({why})" for run_id, why in self.stale[:_STALE_LISTED])
+            more = f"; and {len(self.stale) - _STALE_LISTED} more" if len(self.stale) > _STALE_LISTED else ""
+            self.console.print(f"resuming: re-running {len(self.stale)} runs whose result no longer matches: "
+                               f"{listed}{more}", highlight=False, markup=False, soft_wrap=True)
         if self.enabled and self.console.is_terminal:
             self._progress = Progress(TextColumn("[bold]batch"), BarColumn(), MofNCompleteColumn(),
                                       TextColumn("{task.fields[counts]}"), TimeElapsedColumn(),

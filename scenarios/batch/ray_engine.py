@@ -4,18 +4,26 @@ Ray is an optional extra (`pip install rigbench[ray]`); it is imported only when
 a temporary folder on whatever node it lands on and returns the files of its run folder; the driver writes them
 under DIR, so a multi-node cluster needs no shared file system. Tasks are plain functions (no runtime_env): each
 sets MUJOCO_GL itself, before it imports the simulator.
+
+A Ray cluster runs whatever code its clients send: an open Ray head is remote code execution for anyone who
+reaches its ports. So an `address` that is not this machine's loopback is refused unless the caller says the
+cluster is trusted (`trusted_cluster=True`, the CLI's --trusted-cluster): token authentication on, its ports
+firewalled to the machines that should use it (README, "Running a suite on a Ray cluster").
 """
 
 from __future__ import annotations
 
 import dataclasses
+import ipaddress
 import os
 import secrets
+import signal
+import threading
 import shutil
 import sys
 import tempfile
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -30,7 +38,45 @@ OBJECT_STORE_BYTES = 200 * 1024**2  # the default is ~30 % of RAM; run folders a
 
 
 class RayUnavailableError(RuntimeError):
-    """Ray is not installed, or a local Ray could not be kept on loopback."""
+    """Ray is not installed, a local Ray could not be kept on loopback, or a cluster address off this machine was
+    given without saying the cluster is trusted. The CLI maps it to exit code 2."""
+
+
+def is_loopback_address(address: str) -> bool:
+    """Whether a Ray address (`host:port`, `ray://host:port`, `[v6]:port`) names this machine's loopback.
+
+    Only `localhost` and literal loopback IPs (127.0.0.0/8, ::1) count; another host name is not resolved (what it
+    resolves to may change), and `auto` (RAY_ADDRESS, or whatever cluster runs here) is not loopback.
+    """
+    text = address.strip()
+    if "://" in text:
+        text = text.split("://", 1)[1]
+    text = text.split("/", 1)[0]
+    if text.startswith("["):
+        host = text[1:text.find("]")] if "]" in text else ""
+    elif text.count(":") == 1:
+        host = text.split(":", 1)[0]
+    else:
+        host = text  # a bare host, or a bare IPv6 address
+    if host.lower().rstrip(".") == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def check_address(address: str | None, *, trusted_cluster: bool) -> None:
+    """Refuse a cluster address off this machine unless the cluster is trusted. Raises RayUnavailableError."""
+    if address is None or trusted_cluster or is_loopback_address(address):
+        return
+    what = ("--address auto connects to whatever cluster RAY_ADDRESS or this machine's `ray start` names"
+            if address.strip() == "auto" else f"--address {address!r} is not this machine's loopback")
+    raise RayUnavailableError(
+        f"{what}. A Ray cluster runs any code a client sends it: "
+        "connect only to a cluster that is yours, has token authentication on (RAY_AUTH_MODE=token) and whose ports "
+        "are firewalled to your machines, and then say so with --trusted-cluster (README, \"Running a suite on a "
+        "Ray cluster\")")
 
 
 def _ray_task(run: PlannedRun, scenario_text: str | None) -> tuple[dict[str, Any], dict[str, bytes]]:
@@ -97,7 +143,9 @@ def ray_session(*, workers: int, address: str | None) -> Iterator[Any]:
     temp_dir = tempfile.mkdtemp(prefix="rbray-", dir="/tmp") if local else None  # short: Ray's socket paths
     imported_before = "ray" in sys.modules
     try:
-        with _env(env):
+        # ray.init(address=None) connects to RAY_ADDRESS when it is set: the private Ray must not become a cluster
+        # someone else chose. The variable is hidden while the private Ray runs, and restored after.
+        with _env(env), _without_env("RAY_ADDRESS" if local else None), _keep_sigterm_handler() as restore_sigterm:
             try:
                 import ray
             except ModuleNotFoundError as exc:
@@ -114,6 +162,7 @@ def ray_session(*, workers: int, address: str | None) -> Iterator[Any]:
                 try:
                     ray.init(address=None, num_cpus=workers, include_dashboard=False, _temp_dir=temp_dir,
                              object_store_memory=OBJECT_STORE_BYTES, log_to_driver=False, configure_logging=False)
+                    restore_sigterm()
                     node_ips = {n["NodeManagerAddress"] for n in ray.nodes()}
                     if node_ips != {"127.0.0.1"}:
                         ray.shutdown()
@@ -126,6 +175,7 @@ def ray_session(*, workers: int, address: str | None) -> Iterator[Any]:
                     ray_constants.ENABLE_RAY_CLUSTER = was_cluster
             else:
                 ray.init(address=address, log_to_driver=False, configure_logging=False)
+                restore_sigterm()
                 try:
                     yield ray
                 finally:
@@ -133,6 +183,33 @@ def ray_session(*, workers: int, address: str | None) -> Iterator[Any]:
     finally:
         if temp_dir is not None:
             shutil.rmtree(temp_dir, ignore_errors=True)
+
+
+@contextmanager
+def _without_env(name: str | None) -> Iterator[None]:
+    saved = os.environ.pop(name, None) if name else None
+    try:
+        yield
+    finally:
+        if saved is not None:
+            os.environ[name] = saved
+
+
+@contextmanager
+def _keep_sigterm_handler() -> Iterator[Callable[[], None]]:
+    """ray.init installs its own SIGTERM handler (sys.exit): the function yielded puts the batch's back (for a
+    batch SIGTERM is Ctrl-C: stop, write what finished); it is put back at the end as well."""
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.getsignal(signal.SIGTERM) if main else None
+
+    def restore() -> None:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+    try:
+        yield restore
+    finally:
+        restore()
 
 
 def _refresh_auth_config() -> None:
@@ -146,9 +223,12 @@ def _refresh_auth_config() -> None:
 class RayEngine:
     """At most `workers` runs in flight; a run past `timeout_s` (counted from submission) is cancelled by force."""
 
-    def __init__(self, *, workers: int, timeout_s: float | None = None, address: str | None = None) -> None:
+    def __init__(self, *, workers: int, timeout_s: float | None = None, address: str | None = None,
+                 trusted_cluster: bool = False) -> None:
+        """trusted_cluster: allow an `address` that is not this machine's loopback (check_address)."""
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
+        check_address(address, trusted_cluster=trusted_cluster)
         self.workers, self.timeout_s, self.address = workers, timeout_s, address
 
     def execute(self, runs: Sequence[PlannedRun], out_dir: Path, on_result: OnResult) -> None:

@@ -2,6 +2,10 @@
 
 Rows are sorted by run_id and built only from what the runs wrote (metrics.json), so the same batch twice gives
 the same table apart from the timing columns (wall_s, and the `rtf` metric).
+
+summary.json follows contract.BatchSummary and is strict JSON: a metric value that is NaN, inf or not a number is
+counted (`n_nonfinite`), never dropped, and the statistics are over the finite values (null when there is none),
+so the gate sees it (and fails it) instead of a mean over fewer seeds.
 """
 
 from __future__ import annotations
@@ -9,12 +13,13 @@ from __future__ import annotations
 import io
 import json
 import math
+import numbers
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from rigbench.scenarios import __version__
-from rigbench.scenarios.atomic import write_bytes, write_json
+from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.batch.contract import SUMMARY_FILE, scenario_key
 from rigbench.scenarios.batch.plan import Plan, PlannedRun
 
@@ -34,7 +39,7 @@ def rows(results: Sequence[tuple[PlannedRun, dict[str, Any]]]) -> tuple[list[str
             "error": doc.get("error")}
         metrics = doc.get("metrics", {})
         for name in metric_names:
-            row[name] = float(metrics[name]) if name in metrics else math.nan
+            row[name] = _number(metrics[name]) if name in metrics else math.nan
         out.append(row)
     return metric_names, out
 
@@ -60,23 +65,39 @@ def write_table(out_dir: Path, results: Sequence[tuple[PlannedRun, dict[str, Any
     return Path(out_dir) / "results.parquet"
 
 
-def metric_stats(values: Sequence[float]) -> dict[str, float]:
-    """n, mean, sample std (ddof=1; 0 for n=1), min, max and the Student-t 95 % interval of the mean."""
+def _number(value: Any) -> float:
+    """A metric value as a float; anything that is not a number (null, a string) is NaN."""
+    if isinstance(value, numbers.Real):  # numpy scalars too
+        return float(value)
+    return math.nan
+
+
+STAT_FIELDS = ("mean", "std", "min", "max", "ci95_low", "ci95_high")
+
+
+def metric_stats(values: Sequence[float]) -> dict[str, Any]:
+    """n (every value), n_finite, n_nonfinite (NaN or inf), and over the finite values: mean, sample std (ddof=1;
+    0 for one value), min, max and the Student-t 95 % interval of the mean. A statistic with no finite value (none
+    of the values is finite, or it overflows a float) is None: summary.json stays strict JSON."""
     import numpy as np
     from scipy import stats
 
+    values = [_number(v) for v in values]
     x = np.asarray([v for v in values if math.isfinite(v)], dtype=np.float64)
-    n = int(x.size)
-    if n == 0:
-        return {"n": 0}
-    mean = float(x.mean())
-    std = float(x.std(ddof=1)) if n > 1 else 0.0
-    if n > 1 and std > 0:
-        half = float(stats.t.ppf(0.975, df=n - 1)) * std / math.sqrt(n)
+    n_finite = int(x.size)
+    out: dict[str, Any] = {"n": len(values), "n_finite": n_finite, "n_nonfinite": len(values) - n_finite}
+    if n_finite == 0:
+        return {**out, **dict.fromkeys(STAT_FIELDS)}
+    with np.errstate(over="ignore", invalid="ignore"):
+        mean = float(x.mean())
+        std = float(x.std(ddof=1)) if n_finite > 1 else 0.0
+    if n_finite > 1 and std > 0:
+        half = float(stats.t.ppf(0.975, df=n_finite - 1)) * std / math.sqrt(n_finite)
     else:
         half = 0.0  # one run, or every run agreed: the interval is the point
-    return {"n": n, "mean": mean, "std": std, "min": float(x.min()), "max": float(x.max()),
-            "ci95_low": mean - half, "ci95_high": mean + half}
+    computed = {"mean": mean, "std": std, "min": float(x.min()), "max": float(x.max()),
+                "ci95_low": mean - half, "ci95_high": mean + half}
+    return {**out, **{k: (v if math.isfinite(v) else None) for k, v in computed.items()}}
 
 
 def summary(plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) -> dict[str, Any]:
@@ -96,7 +117,7 @@ def summary(plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) ->
             "scenario": group[0][0].scenario, "variant": group[0][0].variant, "scorer": scorer, "runs": len(group),
             "passed": n_passed, "errors": sum(doc["status"] == "error" for _, doc in group),
             "pass_rate": n_passed / len(group),
-            "metrics": {m: metric_stats([float(d["metrics"][m]) for d in scored if m in d.get("metrics", {})])
+            "metrics": {m: metric_stats([_number(d["metrics"][m]) for d in scored if m in d.get("metrics", {})])
                         for m in names}}
     return {"suite": plan.suite, "rigbench": __version__, "planned": len(plan.runs), "runs": len(results),
             "passed": statuses.count("passed"), "failed": statuses.count("failed"),
@@ -104,6 +125,7 @@ def summary(plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) ->
 
 
 def write_summary(out_dir: Path, plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) -> dict[str, Any]:
+    """DIR/summary.json (contract.BatchSummary), as strict JSON: a NaN in it would be a writer bug, and raises."""
     doc = summary(plan, results)
-    write_json(Path(out_dir) / SUMMARY_FILE, doc)
+    write_bytes(Path(out_dir) / SUMMARY_FILE, (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode())
     return doc

@@ -8,6 +8,7 @@ worker sets MUJOCO_GL before anything imports mujoco.
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
 import traceback
@@ -35,11 +36,28 @@ def prepare_worker(render_threads: int | None = None) -> None:
     import rigbench.scenarios.runner  # noqa: F401
 
 
-def error_document(run: PlannedRun, error: str, tb: str | None, *, wall_s: float = 0.0) -> dict[str, Any]:
-    """A metrics.json for a run that failed before or outside scenarios.runner.run (same schema, status error)."""
-    return {"scenario": run.scenario, "seed": run.seed, "rigbench": __version__, "passed": False, "status": "error",
-            "metrics": {}, "criteria": [], "sim_s": 0.0, "wall_s": wall_s, "frames": {}, "frames_expected": {},
-            "parameters": run.parameters, "error": error, "traceback": tb}
+def error_document(run: PlannedRun, error: str, tb: str | None, *, wall_s: float = 0.0,
+                   scenario_hash: str = "") -> dict[str, Any]:
+    """A metrics.json for a run that failed before or outside scenarios.runner.run (same schema, status error).
+
+    scenario_hash: the run's ScenarioSpec.content_hash() where it is known (a timeout: the scenario loaded, and
+      `--resume` keeps the result while the scenario stays the same); "" where it is not (the file did not load, the
+      worker never started): `--resume` then runs it again.
+    """
+    return {"scenario": run.scenario, "seed": run.seed, "rigbench": __version__, "scenario_hash": scenario_hash,
+            "passed": False, "status": "error", "metrics": {}, "criteria": [], "sim_s": 0.0, "wall_s": wall_s,
+            "frames": {}, "frames_expected": {}, "parameters": run.parameters, "error": error, "traceback": tb}
+
+
+def scenario_hash(run: PlannedRun) -> str | None:
+    """ScenarioSpec.content_hash() of the run's scenario with its overrides, as a worker would load it now; None
+    when it does not load. The loader imports no simulator: the batch's parent process calls this."""
+    from rigbench.scenarios.loader import load
+
+    try:
+        return load(run.source, run.overrides).content_hash()
+    except Exception:  # noqa: BLE001 - ScenarioError, or a loader bug: either way the run must be run again
+        return None
 
 
 def execute_run(run: PlannedRun, run_dir: Path) -> dict[str, Any]:
@@ -62,10 +80,51 @@ def execute_run(run: PlannedRun, run_dir: Path) -> dict[str, Any]:
     return result.to_json()
 
 
+STATUSES = ("passed", "failed", "error")
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def result_problem(doc: Any) -> str | None:
+    """Why a metrics.json document is not a result the batch can use (None when it is one).
+
+    Checks every field the batch reads (the table, summary.json, junit.xml and `--resume`), with the types the
+    runner writes; metric values may be NaN or null, as contract.RunDoc allows. A hand-edited or truncated-and-
+    rewritten file that is valid JSON but of another shape is "not done": `--resume` runs it again.
+    """
+    if not isinstance(doc, dict):
+        return f"not a JSON object ({type(doc).__name__})"
+    if doc.get("status") not in STATUSES:
+        return f"status {doc.get('status')!r} is not one of {', '.join(STATUSES)}"
+    metrics = doc.get("metrics", {})
+    if not isinstance(metrics, dict):
+        return "metrics is not a mapping"
+    for name, value in metrics.items():
+        if not (value is None or _number(value)):
+            return f"metric {name!r} is {value!r}, not a number"
+    if not isinstance(doc.get("passed", False), bool):
+        return "passed is not true or false"
+    if not _number(doc.get("wall_s", 0.0)) or not math.isfinite(doc.get("wall_s", 0.0)):
+        return "wall_s is not a finite number"
+    for key in ("error", "traceback", "scorer"):
+        if doc.get(key) is not None and not isinstance(doc[key], str):
+            return f"{key} is not a string"
+    for key in ("scenario_hash", "rigbench"):
+        if key in doc and not isinstance(doc[key], str):
+            return f"{key} is not a string"
+    criteria = doc.get("criteria", [])
+    if not isinstance(criteria, list) or not all(isinstance(c, dict) for c in criteria):
+        return "criteria is not a list of objects"
+    return None
+
+
 def read_result(run_dir: Path) -> dict[str, Any] | None:
-    """The run's metrics.json, or None when there is none or it is unreadable (then the run is not done)."""
+    """The run's metrics.json, or None when there is none, it is not JSON, or it is not of a result's shape
+    (result_problem): then the run is not done."""
     try:
         doc = json.loads((Path(run_dir) / METRICS_FILE).read_text())
     except (OSError, ValueError):
         return None
-    return doc if isinstance(doc, dict) and "status" in doc else None
+    return doc if result_problem(doc) is None else None

@@ -90,6 +90,14 @@ class TruthRequest:
 
 
 @dataclass(frozen=True, slots=True)
+class LoadOptions:
+    """How a scenario file is checked. allow_plugins: the file may name modules outside rigbench (a user's method);
+    importing one runs its code, like running a Python script. Off, such a name is refused without importing it."""
+
+    allow_plugins: bool = True
+
+
+@dataclass(frozen=True, slots=True)
 class Section:
     """A top-level scenario section a family owns: its pydantic model, and what an absent section means.
 
@@ -132,7 +140,7 @@ class RecordViews(Protocol):
         """Log one tick of the host's output to the recording stream `rec`."""
 
 
-def _no_validation(spec: ScenarioSpec, file: str) -> None:
+def _no_validation(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
     return None
 
 
@@ -159,6 +167,7 @@ class Family:
       sections: top-level scenario sections this family owns (validated by the loader with their models, errors
         naming the file and the field).
       validate: checks across sections (camera names, parameters); raises ScenarioError naming file and field.
+        It must not call code a scenario names (a plugin): checking parameters against a signature is fine.
       truth_needs: the truth to render for a scenario.
       make_host: the method under test for one run, or None (open loop, nothing to feed).
       prepare: an offline stage (a view database, a placement) before the run; returns the spec to run.
@@ -172,7 +181,7 @@ class Family:
     scorers: Mapping[str, tuple[MetricDef, ...]]
     make_scorer: Callable[[RunContext], Scorer]
     sections: Mapping[str, Section] = field(default_factory=dict)
-    validate: Callable[[ScenarioSpec, str], None] = _no_validation
+    validate: Callable[[ScenarioSpec, str, LoadOptions], None] = _no_validation
     truth_needs: Callable[[ScenarioSpec], TruthRequest] = _no_truth
     make_host: Callable[[RunContext], Host | None] = _no_host
     prepare: Callable[[ScenarioSpec, int], ScenarioSpec] = _keep

@@ -8,6 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
+from rigbench.algorithms.camera_selection import check_params, policy_factory
 from rigbench.algorithms.camera_selection import (
     FeatureLifetimeSelector,
     KeepMain,
@@ -88,18 +89,48 @@ def test_selection_is_frozen():
 @pytest.mark.parametrize(
     ("path", "params", "match"),
     [
-        ("rigbench.algorithms.camera_selection.VelocityMapSelector", {}, "package.module:callable"),
+        ("rigbench.algorithms.camera_selection.VelocityMapSelector", {}, "package.module:Class"),
         ("rigbench.algorithms.no_such_module:X", {}, "cannot import"),
         ("rigbench.algorithms.camera_selection:NoSuchPolicy", {}, "no attribute"),
-        ("rigbench.algorithms.camera_selection:__all__", {}, "not a callable"),
+        ("rigbench.algorithms.camera_selection:__all__", {}, "not a policy class"),
         ("rigbench.algorithms.camera_selection:VelocityMapSelector", {"no_such_param": 1}, "rejected params"),
-        ("rigbench.algorithms.camera_selection.base:stamp_of", {}, "rejected params"),
-        (f"{__name__}:texture", {"seed": 0}, "without reset"),
+        ("rigbench.algorithms.camera_selection.base:stamp_of", {}, "not a policy class"),
+        (f"{__name__}:texture", {"seed": 0}, "not a policy class"),
+        ("os:system", {"command": "touch /tmp/rigbench-never"}, "not a policy class"),
+        ("subprocess:Popen", {"args": ["true"]}, "has no reset"),
     ],
 )
 def test_bad_policy_paths_and_params_are_named(path, params, match):
     with pytest.raises(PolicyLoadError, match=match):
         load_policy(path, params)
+
+
+class _Recorder:
+    built = 0
+
+    def __init__(self, gain: float = 1.0) -> None:
+        _Recorder.built += 1
+
+    def reset(self, cameras, main_camera, rate_hz): ...
+
+    def step(self, frames): ...
+
+
+def test_checking_params_calls_nothing_and_factories_must_be_marked():
+    check_params(f"{__name__}:_Recorder", {"gain": 2.0})
+    assert _Recorder.built == 0  # the signature was checked, the class never called
+    with pytest.raises(PolicyLoadError, match="does not take params"):
+        check_params(f"{__name__}:_Recorder", {"gian": 2.0})
+
+    def build(**params):
+        return _Recorder(**params)
+
+    globals()["_build"] = build
+    with pytest.raises(PolicyLoadError, match="not a policy class"):
+        check_params(f"{__name__}:_build", {})
+    globals()["_built_marked"] = policy_factory(build)
+    check_params(f"{__name__}:_built_marked", {"gain": 1.0})
+    assert _Recorder.built == 0
 
 
 @pytest.mark.parametrize("policy", [VelocityMapSelector(), FeatureLifetimeSelector(), KeepMain(), MostFeatures()])

@@ -117,7 +117,9 @@ def test_metric_statistics() -> None:
     assert half == pytest.approx(2.484, abs=1e-3)
     one = metric_stats([0.5])
     assert one["std"] == 0.0 and one["ci95_low"] == one["ci95_high"] == 0.5
-    assert metric_stats([1.0, math.nan])["n"] == 1
+    # n counts every value; the statistics are over the finite ones (table.py, contract.MetricStats).
+    with_nan = metric_stats([1.0, math.nan])
+    assert (with_nan["n"], with_nan["n_finite"], with_nan["n_nonfinite"], with_nan["mean"]) == (2, 1, 1, 1.0)
 
 
 # --- batches (spawned workers, real runs) ----------------------------------------------------------------------

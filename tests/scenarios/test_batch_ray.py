@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -53,3 +54,14 @@ def test_ray_engine_matches_the_local_pool_and_stays_on_loopback(tmp_path: Path)
         ray_file = json.loads((tmp_path / "ray" / "runs" / run.run_id / "metrics.json").read_text())
         assert _comparable(ray_docs[run.run_id]) == _comparable(ray_file) == _comparable(local_doc), run.run_id
     assert ray_docs["t__raises/seed_0"]["error"].startswith("WorldBuildError")
+
+
+def test_local_ray_ignores_ray_address_in_the_environment(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """No --address means a private Ray on loopback: RAY_ADDRESS must not send the runs to some other cluster."""
+    monkeypatch.setenv("RAY_ADDRESS", "10.255.255.1:6379")
+    write_scenario(tmp_path, "drive.yaml", "t/drive", duration_s=0.3)
+    plan = expand([str(tmp_path / "drive.yaml")])
+    docs: dict[str, dict] = {}
+    RayEngine(workers=1).execute(plan.runs, tmp_path / "ray", lambda run, doc: docs.setdefault(run.run_id, doc))
+    assert docs["t__drive/seed_0"]["status"] == "passed", docs
+    assert os.environ["RAY_ADDRESS"] == "10.255.255.1:6379"  # restored

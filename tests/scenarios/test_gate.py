@@ -47,13 +47,21 @@ def run_doc(scenario: str, seed: int, metrics: dict[str, float], *, status: str 
     return doc
 
 
-def _stats(values: list[float]) -> dict[str, float]:
-    n = len(values)
-    mean = float(np.mean(values))
-    std = float(np.std(values, ddof=1)) if n > 1 else 0.0
-    half = float(stats.t.ppf(0.975, n - 1) * std / math.sqrt(n)) if n > 1 else 0.0
-    return {"n": n, "mean": mean, "std": std, "min": float(np.min(values)), "max": float(np.max(values)),
-            "ci95_low": mean - half, "ci95_high": mean + half}
+def _stats(values: list[float]) -> dict[str, Any]:
+    """A metric's statistics as summary.json holds them: every value counted, the statistics over the finite ones
+    (null where there is none: summary.json is strict JSON)."""
+    finite = [v for v in values if math.isfinite(v)]
+    n = len(finite)
+    counts = {"n": len(values), "n_finite": n, "n_nonfinite": len(values) - n}
+    if not finite:
+        return {**counts, "mean": None, "std": None, "min": None, "max": None, "ci95_low": None, "ci95_high": None}
+    with np.errstate(over="ignore", invalid="ignore"):
+        mean = float(np.mean(finite))
+        std = float(np.std(finite, ddof=1)) if n > 1 else 0.0
+    half = float(stats.t.ppf(0.975, n - 1) * std / math.sqrt(n)) if n > 1 and std > 0 else 0.0
+    out = {"mean": mean, "std": std, "min": float(np.min(finite)), "max": float(np.max(finite)),
+           "ci95_low": mean - half, "ci95_high": mean + half}
+    return {**counts, **{k: (v if math.isfinite(v) else None) for k, v in out.items()}}
 
 
 def write_batch(batch_dir: Path, docs: Sequence[dict[str, Any]], *, suite: str | None = "smoke",
@@ -96,7 +104,7 @@ def write_batch(batch_dir: Path, docs: Sequence[dict[str, Any]], *, suite: str |
                "passed": sum(d["passed"] for d in docs), "failed": sum(d["status"] == "failed" for d in docs),
                "errors": sum(d["status"] == "error" for d in docs), "scenarios": scenarios}
     (batch_dir / "plan.json").write_text(json.dumps({"suite": suite, "runs": plan}, indent=2))
-    (batch_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    (batch_dir / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False))
     return batch_dir
 
 
@@ -253,18 +261,21 @@ def test_an_unknown_direction_fails_either_way(batch: Path, tmp_path: Path) -> N
         assert result.exit_code == 1 and "drive/office_loop:mystery_count" in result.output
 
 
-def test_missing_metrics_and_scenarios_fail_new_ones_only_when_strict(batch: Path, tmp_path: Path) -> None:
+def test_missing_metrics_and_scenarios_fail_and_new_ones_fail_unless_lenient(batch: Path, tmp_path: Path) -> None:
     baseline = _baseline_of(batch, tmp_path)
     doc = json.loads(baseline.read_text())
     doc["scenarios"]["drive/office_loop"]["gone_metric_m"] = {"expected": 1.0, "tolerance": 0.1, "worse": "higher"}
-    doc["scenarios"]["drive/removed_scenario"] = {"odom_ate_m": {"expected": 1.0, "tolerance": 0.1, "worse": "higher"}}
+    doc["scenarios"]["drive/removed_scenario"] = {
+        "pass_rate": {"expected": 1.0, "tolerance": ABS_FLOOR, "worse": "lower"},
+        "odom_ate_m": {"expected": 1.0, "tolerance": 0.1, "worse": "higher"}}
     baseline.write_text(json.dumps(doc))
     verdicts = {(v.scenario, v.metric): v.verdict for v in check(load_summary(batch), load_baseline(baseline))}
     assert verdicts[("drive/office_loop", "gone_metric_m")] == "missing now"
     assert verdicts[("drive/removed_scenario", "odom_ate_m")] == "missing scenario"
-    result = invoke("check", batch, "--baseline", baseline)
-    assert result.exit_code == 1
-    assert "missing now" in result.output and "missing scenario" in result.output
+    for extra in ((), ("--lenient",)):  # what is missing fails lenient too
+        result = invoke("check", batch, "--baseline", baseline, *extra)
+        assert result.exit_code == 1
+        assert "missing now" in result.output and "missing scenario" in result.output
 
     doc = json.loads(_baseline_of(batch, tmp_path).read_text())
     del doc["scenarios"]["camera_switch/fixture_only"]
@@ -274,8 +285,10 @@ def test_missing_metrics_and_scenarios_fail_new_ones_only_when_strict(batch: Pat
     assert verdicts[("drive/office_loop", "mystery_count")] == "not in baseline"
     assert verdicts[("camera_switch/fixture_only", "switch_latency_s")] == "not in baseline"
     result = invoke("check", batch, "--baseline", baseline)
+    assert result.exit_code == 1 and "not in baseline" in result.output
+    assert "drive/office_loop:mystery_count" in result.output
+    result = invoke("check", batch, "--baseline", baseline, "--lenient")
     assert result.exit_code == 0 and "not in baseline" in result.output
-    assert invoke("check", batch, "--baseline", baseline, "--strict").exit_code == 1
 
 
 def test_nan_now_where_the_baseline_has_a_number_is_a_regression(batch: Path, tmp_path: Path) -> None:
@@ -331,7 +344,8 @@ def test_json_lists_every_verdict_and_timing_is_ignored(batch: Path, tmp_path: P
     assert {r["verdict"] for r in rows} == {"ok"}
     assert {r["metric"] for r in rows if r["scenario"] == "drive/office_loop"} == {
         "odom_ate_m", "frames_ratio_min", "odom_ate_aligned_m", "mystery_count", "path_length_m", "pass_rate"}
-    assert set(rows[0]) == {"scenario", "metric", "verdict", "expected", "tolerance", "worse", "now", "delta"}
+    assert set(rows[0]) == {"scenario", "metric", "verdict", "expected", "tolerance", "worse", "now", "delta",
+                            "note"}
 
 
 def test_bad_input_exits_2_and_names_the_file(batch: Path, tmp_path: Path) -> None:

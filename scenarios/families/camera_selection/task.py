@@ -14,8 +14,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from rigbench.scenarios.cameras import camera_rates, resolve_camera
 from rigbench.scenarios.errors import ScenarioError
-from rigbench.scenarios.families.base import Section
-from rigbench.scenarios.spec import ScenarioSpec
+from rigbench.scenarios.families.base import LoadOptions, Section
+from rigbench.scenarios.spec import Float, Int, ScenarioSpec
 from rigbench.sim.assets import scenes_dir
 
 DEFAULT_WINDOW_S = 2.0
@@ -49,14 +49,14 @@ class SelectionSpec(_Strict):
 class OracleSpec(_Strict):
     """How ground truth ranks the cameras (oracle_localisation.py and oracle_segments.py have the definitions)."""
 
-    v_min_px: float = Field(1.0, gt=0, description="px/frame: true image motion below this counts as static")
-    window_s: float | None = Field(None, gt=0, description="default: the method's window_s, else 2 s")
-    stride_px: int = Field(4, ge=1, le=32)
-    onset_dynamic_fraction: float = Field(0.5, gt=0, le=1)
-    lost_static_fraction: float = Field(0.3, gt=0, le=1)
-    false_window_s: float = Field(2.0, gt=0)
-    segment_s: float | None = Field(None, gt=0, description="camera_select: default the method's segment_s, else 2 s")
-    min_speed_px: float = Field(2.0, ge=0, description="camera_select: objects faster than this count as moving")
+    v_min_px: Float = Field(1.0, gt=0, le=100, description="px/frame: true image motion below this counts as static")
+    window_s: Float | None = Field(None, gt=0, le=600, description="default: the method's window_s, else 2 s")
+    stride_px: Int = Field(4, ge=1, le=32)
+    onset_dynamic_fraction: Float = Field(0.5, gt=0, le=1)
+    lost_static_fraction: Float = Field(0.3, gt=0, le=1)
+    false_window_s: Float = Field(2.0, gt=0, le=600)
+    segment_s: Float | None = Field(None, gt=0, le=600, description="camera_select: default the method's segment_s, else 2 s")
+    min_speed_px: Float = Field(2.0, ge=0, le=1000, description="camera_select: objects faster than this count as moving")
     objects: tuple[str, ...] = ("ball", "green_box")
     template_object: str | None = "target_brick"
 
@@ -87,7 +87,7 @@ def method_params(spec: ScenarioSpec) -> dict[str, Any]:
     params = dict(spec.selection.params) if spec.selection is not None else {}
     template = params.get("template_path")
     if isinstance(template, str) and not Path(template).is_absolute():
-        params["template_path"] = str(scenes_dir() / template)
+        params["template_path"] = str((scenes_dir() / template).resolve())
     return params
 
 
@@ -106,9 +106,15 @@ def segment_s(spec: ScenarioSpec) -> float:
     return float(params.get("segment_s", DEFAULT_WINDOW_S))
 
 
-def validate(spec: ScenarioSpec, file: str) -> None:
-    """Checks across the selection section, the rig and the method's parameters; errors name file and field."""
-    from rigbench.algorithms.camera_selection import PolicyLoadError, load_policy, resolve_factory
+def validate(spec: ScenarioSpec, file: str, options: LoadOptions = LoadOptions()) -> None:
+    """Checks across the selection section, the rig and the method's parameters; errors name file and field.
+
+    A method of this package is built once to check its parameters (their ranges live in its Params). A plugin (an
+    import path outside rigbench) is imported, which runs its module's code as `import` would, only when plugins are
+    allowed; its class is never called here: its parameters are checked against its signature only.
+    """
+    from rigbench.algorithms.camera_selection import PolicyLoadError, check_params, is_builtin, load_policy, \
+        module_of, resolve_factory
 
     sel = spec.selection
     if sel is None:
@@ -124,6 +130,11 @@ def validate(spec: ScenarioSpec, file: str) -> None:
     if main is None or main not in cameras:
         raise ScenarioError(file, "selection.main_camera", f"{sel.main_camera!r} is not one of the selection's "
                             f"cameras {list(cameras)} (the rig has units {list(spec.rig.units) if spec.rig else []})")
+    builtin = is_builtin(sel.import_path)
+    if not builtin and not options.allow_plugins:
+        raise ScenarioError(file, "selection.method", f"{sel.method!r} names the plugin module "
+                            f"{module_of(sel.import_path)!r}; plugins are off (--no-plugins): a registered method "
+                            f"({', '.join(sorted(SELECTION_METHODS))}) or --plugins")
     try:
         resolve_factory(sel.import_path)
     except PolicyLoadError as exc:
@@ -141,10 +152,18 @@ def validate(spec: ScenarioSpec, file: str) -> None:
         if value is not None and value < frame_s:
             raise ScenarioError(file, key, f"{value!r} is shorter than one frame ({frame_s:.4g} s at {rate_hz:g} Hz)")
     template = params.get("template_path")
-    if template is not None and not Path(template).is_file():
+    raw_template = sel.params.get("template_path")
+    if isinstance(raw_template, str) and not Path(raw_template).is_absolute() \
+            and not Path(template).is_relative_to(scenes_dir().resolve()):
+        raise ScenarioError(file, "selection.params.template_path", f"{raw_template!r} leads out of scenes/; give "
+                            "a path inside scenes/ or an explicit absolute path")
+    if template is not None and not Path(str(template)).is_file():
         raise ScenarioError(file, "selection.params.template_path", f"no template image at {template} "
                             "(relative paths are taken from scenes/)")
-    try:  # building the method checks its parameters (names, types, ranges) before anything runs
-        load_policy(sel.import_path, params)
+    try:
+        if builtin:  # building one of our methods checks its parameters (names, types, ranges)
+            load_policy(sel.import_path, params)
+        else:  # a plugin's code is not called while validating: names only
+            check_params(sel.import_path, params)
     except (PolicyLoadError, ValueError, TypeError) as exc:
         raise ScenarioError(file, "selection.params", str(exc)) from None

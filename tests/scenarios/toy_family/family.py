@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict
 from rigbench.algorithms.types import Commands, Observation, PtzCommand, WheelCommand
 from rigbench.scenarios.context import RunContext
 from rigbench.scenarios.errors import ScenarioError
-from rigbench.scenarios.families.base import Family, MetricDef, Section, TruthRequest
+from rigbench.scenarios.families.base import Family, LoadOptions, MetricDef, Section, TruthRequest
 from rigbench.scenarios.spec import ScenarioSpec
 from rigbench.sim.ground_truth import Truth
 
@@ -99,7 +99,7 @@ class ToyScorer:
         return metrics
 
 
-def _validate(spec: ScenarioSpec, file: str) -> None:
+def _validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
     toy = spec.toy
     if (toy.ptz_camera is None) != (toy.look_at_m is None):
         raise ScenarioError(file, "toy.look_at_m", "give ptz_camera and look_at_m together")
