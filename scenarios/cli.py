@@ -9,11 +9,10 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import inspect  # noqa: E402
 import json  # noqa: E402
-import signal  # noqa: E402
+import math  # noqa: E402
 import sys  # noqa: E402
 from pathlib import Path  # noqa: E402
 from collections.abc import Callable  # noqa: E402
-from contextlib import contextmanager  # noqa: E402
 from typing import Annotated, NoReturn, Optional  # noqa: E402
 
 import typer  # noqa: E402
@@ -68,53 +67,66 @@ def list_cmd(tag: Annotated[Optional[str], typer.Option(help="only scenarios wit
                                                           ".suite.yaml file)")] = None,
              plugins: Annotated[bool, typer.Option("--plugins/--no-plugins", help="also import the modules that "
                                                    "scenario files name, to check them (off: listing runs no code "
-                                                   "a file names)")] = False) -> None:
+                                                   "a file names)")] = False,
+             json_out: Annotated[bool, typer.Option("--json", help="print the list as one JSON document on stdout "
+                                                    "(the table goes to stderr)")] = False) -> None:
     """Scenarios known (scenarios/suites/**.yaml), or the runs of a suite. Listing imports no module a scenario file
     names unless --plugins is given."""
-    from rigbench.scenarios.loader import load, scenario_names
+    from rigbench.scenarios import api
 
     if suite is not None:
-        _list_suite(suite, plugins=plugins)
+        _list_suite(suite, plugins=plugins, json_out=json_out)
         return
     table = Table("scenario", "tags", "duration [s]", "description")
-    for name in scenario_names():
-        try:
-            spec = load(name, allow_plugins=plugins)
-        except ScenarioError as exc:
-            table.add_row(name, "", "", f"[red]invalid: {exc.field}: {exc.message}[/]")
+    rows = api.scenarios(tag, plugins=plugins)
+    for row in rows:
+        if row["error"] is not None:
+            table.add_row(row["name"], "", "", f"[red]invalid: {row['error']}[/]")
             continue
-        if tag and tag not in spec.tags:
-            continue
-        table.add_row(name, ",".join(spec.tags), f"{spec.duration_s:g}", spec.description.split("\n")[0][:70])
-    Console().print(table)
+        table.add_row(row["name"], ",".join(row["tags"]), f"{row['duration_s']:g}",
+                      row["description"].split("\n")[0][:70])
+    _out(json_out).print(table)
+    if json_out:
+        _print_json({"scenarios": rows})
 
 
-def _list_suite(suite: str, *, plugins: bool) -> None:
-    from rigbench.scenarios.batch import PlanError, expand, load_suite, suite_names, suite_path
-    from rigbench.scenarios.loader import load
+def _list_suite(suite: str, *, plugins: bool, json_out: bool = False) -> None:
+    from rigbench.scenarios import api
 
     try:
-        path = suite_path(suite)
-        if path is None:
-            raise PlanError(f"unknown suite {suite!r}; known: {', '.join(suite_names())}")
-        suite_file = load_suite(path)
-        plan = expand([suite])
-    except PlanError as exc:
+        doc = api.suite_runs(suite, plugins=plugins)
+    except ScenarioError as exc:
         console.print(f"[bold red]error:[/] {exc}", highlight=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     table = Table("scenario", "variant", "seeds", "duration [s]", "overrides",
-                  title=f"suite {suite_file.name}: {len(plan.runs)} runs")
-    groups: dict[tuple[str, str], list] = {}
-    for run in plan.runs:
-        groups.setdefault((run.scenario, run.variant), []).append(run)
-    for (scenario, variant), runs in groups.items():
-        try:
-            duration = f"{load(runs[0].source, runs[0].overrides, allow_plugins=plugins).duration_s:g}"
-        except ScenarioError as exc:
-            duration = f"[red]invalid: {exc.field}: {exc.message}[/]"
-        table.add_row(scenario, variant or "-", ",".join(str(r.seed) for r in runs), duration,
-                      "\n".join(o if len(o) <= 48 else o[:47] + "…" for o in runs[0].overrides) or "-")
-    Console().print(table)
+                  title=f"suite {doc['suite']}: {doc['runs']} runs")
+    for group in doc["groups"]:
+        duration = f"[red]invalid: {group['error']}[/]" if group["error"] is not None else f"{group['duration_s']:g}"
+        table.add_row(group["scenario"], group["variant"] or "-", ",".join(str(s) for s in group["seeds"]), duration,
+                      "\n".join(o if len(o) <= 48 else o[:47] + "…" for o in group["overrides"]) or "-")
+    _out(json_out).print(table)
+    if json_out:
+        _print_json(doc)
+
+
+def _out(json_out: bool) -> Console:
+    """Where a command's tables go: stdout, or stderr when stdout carries the --json document."""
+    return console if json_out else Console()
+
+
+def _json_safe(value):
+    """NaN and infinities as null, so that the document is strict JSON (jq and JSON.parse refuse NaN)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def _print_json(doc) -> None:
+    print(json.dumps(_json_safe(doc), indent=2, allow_nan=False, default=str))
 
 
 @app.command("run", help=f"Run one scenario and write metrics.json (and the family's tables and figures) into "
@@ -131,32 +143,35 @@ def run_cmd(
     timeout: Annotated[Optional[float], typer.Option(min=0.001, help="seconds the run may take before it is "
                                                      "stopped and recorded as an error (exit 3)")] = None,
     plugins: Annotated[bool, typer.Option("--plugins/--no-plugins", help=PLUGINS_HELP)] = True,
+    json_out: Annotated[bool, typer.Option("--json", help="print the result (the metrics.json document, NaN as "
+                                           "null) on stdout; the table goes to stderr")] = False,
 ) -> None:
-    from rigbench.scenarios.outputs import OutputPathError, check_output_dir, check_output_file, staged_dir
+    from rigbench.scenarios import api
 
-    spec = _load_or_exit(scenario, set_, plugins=plugins)
+    try:
+        spec = api.load(scenario, overrides=set_ or [], plugins=plugins)
+    except ScenarioError as exc:
+        _bad_input(exc)
     seed = spec.seed if seed is None else seed
     out = out or Path("out/runs") / spec.name / f"seed_{seed}"
     try:  # every output is checked before the world is built: a bad path costs no simulation
-        check_output_dir(out, force=force)
-        if rerun is not None:
-            check_output_file(rerun, option="--rerun", force=force)
-    except OutputPathError as exc:
+        api.check_outputs(out, rerun, force=force)
+    except ScenarioError as exc:
         _bad_input(exc)
-    from rigbench.scenarios.runner import run  # the simulator is imported only for valid input
-
     console.print(f"running [bold]{spec.name}[/] seed {seed}: {spec.duration_s:g} s of sim time")
-    with staged_dir(out) as stage, _deadline(timeout):
-        result = run(spec, seed=seed, out_dir=stage, rerun_path=rerun, parameters=dict(
-            s.split("=", 1) for s in (set_ or [])))
+    from rigbench.scenarios.loader import resolve
+
+    result = api.run(spec, seed=seed, out=out, rerun=rerun, force=force, timeout=timeout, parameters=dict(
+        s.split("=", 1) for s in (set_ or [])), scenario_file=resolve(scenario))  # through a staging folder
+    tables = _out(json_out)
     table = Table("metric", "value", title=f"{spec.name} (seed {seed}): {result.status}")
     for k, v in result.metrics.items():
         table.add_row(k, f"{v:.4g}")
-    Console().print(table)
+    tables.print(table)
     for c in result.criteria:
         mark = {"success": "[green]success[/]", "acceptable": "[yellow]acceptable[/]"}.get(c["level"], "[red]FAILED[/]")
-        Console().print(f"  {c['metric']} = {c['actual']}  (success {c['success']}"
-                        f"{', acceptable ' + c['acceptable'] if c['acceptable'] else ''}): {mark}")
+        tables.print(f"  {c['metric']} = {c['actual']}  (success {c['success']}"
+                     f"{', acceptable ' + c['acceptable'] if c['acceptable'] else ''}): {mark}")
     if result.error:
         console.print(f"[bold red]run failed:[/] {result.error}\n{result.traceback}")
     wrote = [str(out / "metrics.json")]
@@ -165,30 +180,9 @@ def run_cmd(
     elif rerun is not None:
         console.print(f"[yellow]no complete recording:[/] the run failed before {rerun} was finished")
     console.print(f"wrote {' and '.join(wrote)}")
+    if json_out:
+        _print_json(result.to_json())
     raise typer.Exit(result.exit_code)
-
-
-class RunTimeout(Exception):
-    """The run took longer than `rigbench run --timeout`."""
-
-
-@contextmanager
-def _deadline(timeout_s: float | None):
-    """Raise RunTimeout in the run after `timeout_s` of wall time (the runner records it as the run's error)."""
-    if timeout_s is None:
-        yield
-        return
-
-    def expire(signum, frame):  # noqa: ANN001 - a signal handler's signature
-        raise RunTimeout(f"the run took longer than --timeout {timeout_s:g} s")
-
-    previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, timeout_s)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
 
 
 @app.command("batch")
@@ -211,24 +205,22 @@ def batch_cmd(
                                                   "cluster)")] = False,
     timeout: Annotated[Optional[float], typer.Option(min=0.001, help="seconds a run may take before it is killed "
                                                      "and recorded as an error")] = None,
+    json_out: Annotated[bool, typer.Option("--json", help="print the outcome (counts, exit code, out folder, "
+                                           "summary) as one JSON document on stdout")] = False,
 ) -> None:
     """Run many scenarios x seeds in parallel; write metrics.json per run, results table, summary.json, junit.xml.
 
     Exit codes: 0 all passed, 1 a run failed its criteria, 3 a run errored or timed out, 2 bad input or another
     batch on --out, 130 Ctrl-C, 143 SIGTERM.
     """
-    from rigbench.scenarios.batch import ENGINES, PlanError, expand, parse_seeds, run_batch
+    from rigbench.scenarios import api
+    from rigbench.scenarios.batch import PlanError, run_batch
     from rigbench.scenarios.batch.ray_engine import RayUnavailableError
 
     try:
-        if engine not in ENGINES:
-            raise PlanError(f"--engine {engine!r}: expected one of {', '.join(ENGINES)}")
-        if address is not None and engine != "ray":
-            raise PlanError("--address needs --engine ray")
-        if trusted_cluster and engine != "ray":
-            raise PlanError("--trusted-cluster needs --engine ray")
-        plan = expand(targets, seeds=parse_seeds(seeds) if seeds is not None else None, overrides=set_ or [])
-    except PlanError as exc:
+        api.check_engine(engine, address=address, trusted_cluster=trusted_cluster)
+        plan = api.plan(targets, seeds=seeds, overrides=set_ or [])
+    except ScenarioError as exc:
         console.print(f"[bold red]error:[/] {exc}", highlight=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     out = out or Path("out/batch") / (plan.suite or "adhoc")
@@ -245,6 +237,18 @@ def batch_cmd(
     console.print(f"{verdict}: {outcome.passed} passed, {outcome.failed} failed, {outcome.errors} errors"
                   f"{f', {outcome.skipped} resumed' if outcome.skipped else ''} of {outcome.planned} in "
                   f"{outcome.wall_s:.1f} s; wrote {out}/results.parquet, summary.json, junit.xml", highlight=False)
+    if json_out:
+        try:
+            summary = json.loads((out / "summary.json").read_text())
+        except (OSError, ValueError):
+            summary = None
+        _print_json({"suite": plan.suite, "out": str(out), "exit_code": outcome.exit_code,
+                     "interrupted": outcome.interrupted, "planned": outcome.planned, "executed": outcome.executed,
+                     "skipped": outcome.skipped, "stale": outcome.stale, "passed": outcome.passed,
+                     "failed": outcome.failed, "errors": outcome.errors, "wall_s": outcome.wall_s,
+                     "files": {name: str(out / name) for name in ("results.parquet", "results.csv", "summary.json",
+                                                                   "junit.xml")},
+                     "summary": summary})
     raise typer.Exit(outcome.exit_code)
 
 

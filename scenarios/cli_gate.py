@@ -21,7 +21,7 @@ from rich.table import Table
 
 from rigbench.scenarios.errors import EXIT_BAD_INPUT, EXIT_FAILED_CRITERIA, EXIT_PASSED
 
-SCHEMA_NAMES = ("baseline", "summary")
+SCHEMA_NAMES = ("baseline", "summary", "scenario", "suite")
 _STYLE = {"ok": "green", "improved": "cyan", "REGRESSED": "bold red", "missing now": "bold red",
           "missing scenario": "bold red", "not in baseline": "yellow"}
 
@@ -64,7 +64,7 @@ def register(app: typer.Typer) -> None:
         """Compare a batch with a committed baseline; exit 1 on any regression, anything missing, any NaN or inf
         result, or (unless --lenient) anything the baseline does not have."""
         from rigbench.scenarios.gate import VERDICT_NEW, GateInputError, check, default_baseline_path, \
-            failing_names, gate_fails, load_baseline, read_summary
+            failing_names, gate_fails, library_warnings, load_baseline, read_summary
 
         err = _console(stderr=True)
         if strict and lenient:
@@ -96,6 +96,11 @@ def register(app: typer.Typer) -> None:
             if v.note:
                 err.print(f"[yellow]note:[/] {escape(f'{v.scenario}:{v.metric}: {v.note}')}", highlight=False,
                           soft_wrap=True)
+        differences = library_warnings(summary, path)
+        if differences:
+            err.print("[yellow]warning:[/] the batch and its baseline were made with different library versions: "
+                      + escape("; ".join(differences)) + " (not a failure; refresh the baseline if the numbers "
+                      "moved because of it)", highlight=False, soft_wrap=True)
         if summary.errors:
             err.print(f"[yellow]note:[/] {summary.errors} of {summary.runs} runs errored "
                       f"(see {escape(str(batch_dir / 'runs'))}/*/metrics.json); their scenarios' pass_rate shows it.")
@@ -160,16 +165,21 @@ def register(app: typer.Typer) -> None:
 
     @app.command("schema")
     def schema_cmd(
-        name: Annotated[str, typer.Argument(help="which file: baseline or summary")],
+        name: Annotated[str, typer.Argument(help="which file: baseline, summary, scenario or suite")],
     ) -> None:
-        """Print the JSON Schema of a baseline file (`baseline`) or of a batch's summary.json (`summary`)."""
+        """Print the JSON Schema of a baseline file (`baseline`), a batch's summary.json (`summary`), a scenario file
+        (`scenario`, as committed in scenarios/schemas/) or a suite file (`suite`)."""
+        from rigbench.scenarios import schema as file_schemas
         from rigbench.scenarios.batch.contract import json_schema
 
         if name not in SCHEMA_NAMES:
             _console(stderr=True).print(f"[bold red]error:[/] no schema {escape(repr(name))}; expected one of "
                                         f"{', '.join(SCHEMA_NAMES)}", highlight=False)
             raise typer.Exit(EXIT_BAD_INPUT)
-        print(json.dumps(json_schema(name), indent=2))
+        if name in file_schemas.SCHEMAS:
+            print(file_schemas.render(name), end="")
+        else:
+            print(json.dumps(json_schema(name), indent=2))
 
 
 __all__ = ["register"]

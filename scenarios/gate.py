@@ -30,6 +30,10 @@ Decisions:
 - Strict by default: a scenario key or metric of the batch that the baseline lacks fails ("not in baseline"), as
   does one of the baseline that the batch lacks. `lenient` (`rigbench check --lenient`, for local exploration)
   reports the new ones without failing; what is missing or not finite fails either way.
+- Provenance: a baseline records the batch's `provenance` (library versions, machine: scenarios/provenance.py).
+  `library_warnings` names each library whose versions differ between a batch and its baseline: a warning, never a
+  failure (numbers may legitimately move with a library; the verdicts say whether they did). A baseline or summary
+  without provenance (older rigbench) gives no warning.
 - Verdicts: "ok"; "improved" (better by more than the tolerance: passes, but is said, so the baseline gets
   refreshed); "REGRESSED" (worse by more than the tolerance, or not a finite number now); "missing now" (in the
   baseline, absent from the batch); "missing scenario" (the whole scenario key is absent); "not in baseline" (new
@@ -51,6 +55,7 @@ from rigbench.scenarios.batch.contract import BaselineFile, BatchSummary, GateIn
     ScenarioSummary, load_summary, read_model, read_summary
 from rigbench.scenarios.families import FAMILIES, FamilyRegistry
 from rigbench.scenarios.families.base import Worse
+from rigbench.scenarios.provenance import library_differences
 
 # Tolerance floors, the one place they are set. ABS_FLOOR lets exact metrics (counts, flags, metrics identical over
 # seeds) through float round-off but nothing more; REL_FLOOR keeps a metric that happened to agree closely over two
@@ -220,6 +225,11 @@ def make_baseline(batch_dir: Path, *, families: FamilyRegistry = FAMILIES,
         scenarios[key] = metrics
     doc = {"suite": summary.suite, "created_from": str(batch_dir), "rigbench": __version__,
            "scenarios": scenarios}
+    provenance = (summary.model_extra or {}).get("provenance")
+    if isinstance(provenance, Mapping):
+        # What the baseline was made with: the gate warns when a batch's library versions differ from these.
+        doc["provenance"] = {k: provenance[k] for k in ("rigbench", "libraries", "machine", "libraries_seen")
+                             if k in provenance}
     BaselineFile.model_validate(doc)  # what load_baseline will read back (a failure here is a bug of this module)
     return BaselineDraft(doc, tuple(skipped))
 
@@ -233,6 +243,25 @@ def default_baseline_path(suite: str | None) -> Path | None:
 
 
 # --------------------------------------------------------------------------------------------------- check
+
+
+def provenance_of(doc: BaselineFile | BatchSummary | Mapping[str, Any]) -> Mapping[str, Any] | None:
+    """The top-level `provenance` of a baseline or summary (a model, which keeps it as an extra field, or a
+    document), or None when it has none."""
+    value = (doc.get("provenance") if isinstance(doc, Mapping)
+             else (doc.model_extra or {}).get("provenance"))
+    return value if isinstance(value, Mapping) else None
+
+
+def library_warnings(summary: BatchSummary | Mapping[str, Any], baseline_path: Path) -> list[str]:
+    """One line per library whose versions differ between the batch and the baseline file (empty when they agree,
+    or when either records none). A warning, not a verdict: the check's result does not depend on it."""
+    try:
+        baseline = read_model(Path(baseline_path), BaselineFile, what="a baseline")[1]
+    except GateInputError:
+        return []
+    return library_differences(provenance_of(summary), provenance_of(baseline))
+
 
 
 def judge(metric_baseline: MetricBaseline, now: float) -> str:
@@ -322,5 +351,5 @@ __all__ = [
     "ABS_FLOOR", "REL_FLOOR", "STD_FACTOR", "PASS_RATE", "BATCH_ROW", "FAILING_VERDICTS",
     "GateInputError", "MetricBaseline", "Verdict", "BaselineDraft", "load_summary", "load_baseline",
     "make_baseline", "check", "judge", "gate_fails", "failing_names", "read_summary", "tolerance_for",
-    "worse_direction", "is_timing_metric", "default_baseline_path",
+    "worse_direction", "is_timing_metric", "default_baseline_path", "library_warnings", "provenance_of",
 ]

@@ -1,10 +1,18 @@
-"""Loading scenario files: one place, strict. Every error names the file and the field."""
+"""Loading scenario files: one place, strict. Every error names the file and the field.
+
+The structural stage (pydantic: the common sections, then every section of the scenario's family) reports every
+mistake at once, as one ScenarioErrors: each with the file, the line and column where the field is written (or the
+`--set` override it came from), the field path, what was expected and what was found. The semantic checks after it
+(the scene exists, criteria name metrics, the family's cross-section checks) stop at the first.
+"""
 
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -59,9 +67,69 @@ def _override_path(key: str) -> list[str | int]:
     return out
 
 
-def apply_overrides(data: dict[str, Any], overrides: Sequence[str], file: str) -> dict[str, Any]:
+MAX_LISTED = 50  # distinct mistakes that str(ScenarioErrors) lists (all are in .errors)
+_INDEX = re.compile(r"\[\d+\]")
+
+
+@dataclass(frozen=True, slots=True)
+class FieldError:
+    """One mistake of a scenario file. line and column (1-based) say where the field is written, or are None when
+    the value came from an override (`location` is then `--set key=value`) or has no place in the file."""
+
+    file: str
+    field: str
+    message: str
+    line: int | None = None
+    column: int | None = None
+    location: str | None = None  # "12:5", "--set key=value", or None
+    expected: str | None = None
+    got: str | None = None
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.location}" if self.line is not None else (
+            f"{self.file}: {self.location}" if self.location else self.file)
+        return f"{where}: {self.field}: {self.message}"
+
+
+class ScenarioErrors(ScenarioError):
+    """Several mistakes of one file, all listed (str: one per line, after a line naming the file and how many).
+    `.field` and `.message` are the first's, as for a single ScenarioError."""
+
+    def __init__(self, file: str, errors: Sequence[FieldError]) -> None:
+        self.errors = list(errors)
+        first = self.errors[0]
+        ValueError.__init__(self)
+        self.file, self.field, self.message = file, first.field, first.message
+        self.line, self.column, self.location = first.line, first.column, first.location
+
+    def __reduce__(self):  # noqa: ANN204 - picklable (a batch worker may send it to its parent)
+        return type(self), (self.file, self.errors)
+
+    def __str__(self) -> str:
+        # Bounded whatever the file: the same mistake repeated (a list of 100,000 bad items) is listed once, with a
+        # count, and at most MAX_LISTED distinct mistakes are listed.
+        groups: dict[tuple[str, str, str | None], list[FieldError]] = {}
+        for error in self.errors:
+            key = (_INDEX.sub("[*]", error.field), error.message.split(" (", 1)[0], error.expected)
+            groups.setdefault(key, []).append(error)
+        n = len(self.errors)
+        lines = [f"{self.file}: {n} error{'s' if n > 1 else ''}:"]
+        for (pattern, _, _), similar in list(groups.items())[:MAX_LISTED]:
+            lines.append(str(similar[0]))
+            if len(similar) > 1:
+                lines.append(f"  ... and {len(similar) - 1} more like it ({short_repr(pattern)[1:-1]})")
+        if len(groups) > MAX_LISTED:
+            lines.append(f"  ... and {sum(len(g) for g in list(groups.values())[MAX_LISTED:])} more errors")
+        return "\n".join(lines)
+
+
+def apply_overrides(data: dict[str, Any], overrides: Sequence[str], file: str,
+                    sources: dict[tuple[Any, ...], str] | None = None) -> dict[str, Any]:
     """`key.sub=value` assignments (list items by index: `key[0].sub` or `key.0.sub`); the value is parsed as YAML
-    (numbers, lists, booleans). An error names the override (`--set key=...`), not a line of the file."""
+    (numbers, lists, booleans). An error names the override (`--set key=...`), not a line of the file.
+
+    sources, when given, receives path -> `--set key=value` for every value set, so that a later error in one is
+    named as that override."""
     for item in overrides:
         where = f"--set {short_repr(item)[1:-1]}"
         key, sep, raw = item.partition("=")
@@ -97,24 +165,23 @@ def apply_overrides(data: dict[str, Any], overrides: Sequence[str], file: str) -
         elif not isinstance(node, dict):
             raise ScenarioError(file, where, f"cannot set {last!r} inside a {type(node).__name__}: not a mapping")
         node[last] = value
+        if sources is not None:
+            sources[tuple(parts)] = where
     return data
 
 
-def _non_finite(value: Any, path: tuple[Any, ...] = ()) -> tuple[Any, ...] | None:
-    """The path of the first NaN or infinite number anywhere in the data, or None."""
+def _non_finite(value: Any, path: tuple[Any, ...] = (), found: list | None = None) -> list[tuple[Any, ...]]:
+    """The paths of every NaN or infinite number anywhere in the data, in document order."""
+    found = [] if found is None else found
     if isinstance(value, float) and not math.isfinite(value):
-        return path
-    if isinstance(value, dict):
-        items = value.items()
+        found.append(path)
+    elif isinstance(value, dict):
+        for key, child in value.items():
+            _non_finite(child, (*path, key), found)
     elif isinstance(value, (list, tuple)):
-        items = enumerate(value)
-    else:
-        return None
-    for key, child in items:
-        found = _non_finite(child, (*path, key))
-        if found is not None:
-            return found
-    return None
+        for i, child in enumerate(value):
+            _non_finite(child, (*path, i), found)
+    return found
 
 
 def _scene_sites(scene: str) -> set[str]:
@@ -122,22 +189,93 @@ def _scene_sites(scene: str) -> set[str]:
     return {el.get("name") for el in root.iter("site") if el.get("name")}
 
 
-def _validation_error(file: str, exc: ValidationError, prefix: Sequence[Any] = ()) -> ScenarioError:
-    err = exc.errors()[0]
-    msg = err["msg"]
-    if err["type"] == "extra_forbidden":
-        msg = "unknown key"
-    return ScenarioError(file, _field([*prefix, *err["loc"]]), f"{msg} (got {short_repr(err.get('input'))})")
+class _Places:
+    """Where a data path is written: a line and column of the file (the nearest written ancestor), or the `--set`
+    override that set it (or one of its ancestors; the last override wins)."""
+
+    def __init__(self, text: str | None, sources: dict[tuple[Any, ...], str]) -> None:
+        self._text, self._marks = text, None
+        self._sources = sources
+
+    def _data_path(self, data: Any, loc: Sequence[Any]) -> tuple[Any, ...]:
+        # pydantic's loc holds union and tag names ('str', 'tuple[float, float]', 'stand') that are not in the data
+        path: list[Any] = []
+        node = data
+        for part in loc:  # a part the data does not have (a union member's name, a missing key) is skipped
+            if isinstance(node, dict) and part in node:
+                node = node[part]
+            elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+                node = node[part]
+            else:
+                continue
+            path.append(part)
+        return tuple(path)
+
+    def error(self, file: str, data: Any, loc: Sequence[Any], field: str, message: str, *,
+              expected: str | None = None, got: str | None = None) -> FieldError:
+        path = self._data_path(data, loc)
+        for n in range(len(path), -1, -1):
+            if path[:n] in self._sources:
+                return FieldError(file, field, message, location=self._sources[path[:n]], expected=expected, got=got)
+        if self._marks is None:
+            try:
+                self._marks = yamlsafe.compose_marks(self._text) if self._text is not None else {}
+            except yaml.YAMLError:
+                self._marks = {}
+        for n in range(len(path), -1, -1):
+            if path[:n] in self._marks:
+                line, column = self._marks[path[:n]]
+                return FieldError(file, field, message, line, column, f"{line}:{column}", expected, got)
+        return FieldError(file, field, message, expected=expected, got=got)
+
+
+_EXPECTED_PREFIX = "Input should be "
+
+
+def _pydantic_errors(file: str, exc: ValidationError, data: Any, places: _Places,
+                     prefix: Sequence[Any] = ()) -> list[FieldError]:
+    """Every error of a pydantic validation, each placed in the file (or on its override)."""
+    out = []
+    for err in exc.errors():
+        loc = [*prefix, *err["loc"]]
+        got = short_repr(err.get("input"))
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg, expected = "unknown key", "a key the section defines"
+        elif msg.startswith(_EXPECTED_PREFIX):
+            expected = msg[len(_EXPECTED_PREFIX):]
+            kind = err["type"]
+            msg = ("wrong type" if kind.endswith(("_type", "_parsing")) or kind in ("dict_type", "list_type")
+                   else "not one of the choices" if kind in ("literal_error", "enum")
+                   else "out of range" if kind.startswith(("greater_than", "less_than")) else "invalid value")
+        else:
+            expected = None
+        if msg.startswith("Value error, "):
+            msg = msg[len("Value error, "):]
+        message = f"{msg} (expected {expected}, got {got})" if expected else f"{msg} (got {got})"
+        out.append(places.error(file, data, loc, _field(loc), message, expected=expected, got=got))
+    return out
 
 
 def _sections(spec: ScenarioSpec, family: Family, file: str) -> dict[str, Any]:
     """The family's sections validated with its models; a top-level key no section claims is an unknown key."""
-    raw = spec.sections
+    out, errors = _family_sections(spec.sections, family, file, _Places(None, {}))
+    if errors:
+        raise ScenarioErrors(file, errors)
+    return out
+
+
+def _family_sections(raw: dict[str, Any], family: Family, file: str,
+                     places: _Places) -> tuple[dict[str, Any], list[FieldError]]:
+    """The family's sections validated, and every error found in them (unknown top-level keys first)."""
+    errors: list[FieldError] = []
     for key in raw:
         if key not in family.sections:
-            raise ScenarioError(file, key, f"unknown key (got {short_repr(raw[key])})"
-                                + (f"; family {family.name!r} has sections {sorted(family.sections)}"
-                                   if family.sections else ""))
+            expected = (f"a common section or one of family {family.name!r}'s {sorted(family.sections)}"
+                        if family.sections else f"a common section (family {family.name!r} adds none)")
+            errors.append(places.error(file, raw, [key], key,
+                                       f"unknown key (expected {expected}, got {short_repr(raw[key])})",
+                                       expected=expected, got=short_repr(raw[key])))
     out: dict[str, Any] = {}
     for key, section in family.sections.items():
         if key not in raw or raw[key] is None:
@@ -146,8 +284,8 @@ def _sections(spec: ScenarioSpec, family: Family, file: str) -> dict[str, Any]:
         try:
             out[key] = section.model.model_validate(raw[key])
         except ValidationError as exc:
-            raise _validation_error(file, exc, (key,)) from None
-    return out
+            errors += _pydantic_errors(file, exc, raw, places, (key,))
+    return out, errors
 
 
 def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRegistry = FAMILIES,
@@ -163,7 +301,8 @@ def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRe
     path = resolve(name_or_path)
     file = str(path)
     try:
-        data = yamlsafe.load_bytes(path.read_bytes())
+        raw_bytes = path.read_bytes()
+        data = yamlsafe.load_bytes(raw_bytes)
     except OSError as exc:
         raise ScenarioError(file, "(file)", f"cannot be read: {exc.strerror or exc}") from None
     except UnicodeDecodeError as exc:
@@ -175,23 +314,47 @@ def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRe
         data = {}
     if not isinstance(data, dict):
         raise ScenarioError(file, "(top level)", "expected a mapping of fields")
-    data = apply_overrides(data, overrides, file)
+    sources: dict[tuple[Any, ...], str] = {}
+    data = apply_overrides(data, overrides, file, sources)
+    places = _Places(raw_bytes.decode("utf-8"), sources)
     bad = _non_finite(data)
-    if bad is not None:
-        raise ScenarioError(file, _field(bad), "NaN and infinite numbers are not allowed")
-    try:
-        spec = ScenarioSpec.model_validate(data)
-    except ValidationError as exc:
-        raise _validation_error(file, exc) from None
-    try:
-        family = families.for_scorer(spec.scorer)
-    except UnknownScorerError as exc:
-        raise ScenarioError(file, "scorer", str(exc)) from None
-    spec = spec.with_sections(_sections(spec, family, file))
+    if bad:
+        raise ScenarioErrors(file, [places.error(file, data, p, _field(p), "NaN and infinite numbers are not allowed",
+                                                 expected="a finite number") for p in bad])
+    spec, sections, errors = _validate_structure(data, families, file, places)
+    if errors:
+        raise ScenarioErrors(file, errors)
+    family = families.for_scorer(spec.scorer)
+    spec = spec.with_sections(sections)
     _check_semantics(spec, file, family)
     family.validate(spec, file, LoadOptions(allow_plugins=allow_plugins))
     _check_people(spec, file)
     return spec
+
+
+def _validate_structure(data: dict[str, Any], families: FamilyRegistry, file: str, places: _Places
+                        ) -> tuple[ScenarioSpec | None, dict[str, Any], list[FieldError]]:
+    """The pydantic stage, every error at once: the common sections, the scorer, and the family's sections (those
+    of the family the scorer names, checked even when the common sections have mistakes)."""
+    errors: list[FieldError] = []
+    spec = None
+    try:
+        spec = ScenarioSpec.model_validate(data)
+    except ValidationError as exc:
+        errors += _pydantic_errors(file, exc, data, places)
+    scorer = data.get("scorer", ScenarioSpec.model_fields["scorer"].default)
+    if not isinstance(scorer, str):
+        return spec, {}, errors  # pydantic said so
+    try:
+        family = families.for_scorer(scorer)
+    except UnknownScorerError as exc:
+        errors.append(places.error(file, data, ["scorer"], "scorer", str(exc),
+                                   expected=f"one of {families.scorers()}", got=short_repr(scorer)))
+        return spec, {}, errors
+    common = set(ScenarioSpec.model_fields)
+    raw = {k: v for k, v in data.items() if k not in common}
+    sections, section_errors = _family_sections(raw, family, file, places)
+    return spec, sections, errors + section_errors
 
 
 def _check_semantics(spec: ScenarioSpec, file: str, family: Family) -> None:

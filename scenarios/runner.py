@@ -27,12 +27,18 @@ from rigbench.scenarios.errors import EXIT_FAILED_CRITERIA, EXIT_PASSED, EXIT_RU
 from rigbench.scenarios.families import FAMILIES, FamilyRegistry
 from rigbench.scenarios.families.base import TruthRequest
 from rigbench.scenarios.motion import Motion
+from rigbench.scenarios.provenance import gl_renderer, run_provenance
 from rigbench.scenarios.spec import ScenarioSpec, compare
 from rigbench.sim.ptz import ptz_heads
 from rigbench.sim.seeding import rng_for
 from rigbench.sim.sensors import SensorSuite
 
 CONTROL_RATE_HZ = 50.0
+DEADLINE_CHECK_EVERY = 50  # physics steps between looks at the clock (0.1 s of sim time at 2 ms)
+
+
+class RunTimeout(Exception):
+    """The run took longer than its `timeout_s` (recorded as the run's error: status "error", exit code 3)."""
 
 
 @dataclass
@@ -52,6 +58,8 @@ class RunResult:
     frames_expected: dict[str, int] = field(default_factory=dict)
     parameters: dict[str, Any] = field(default_factory=dict)
     figures: list[str] = field(default_factory=list)  # PNGs the run wrote next to metrics.json
+    # provenance.run_provenance: versions, git state of the scenario's folder, machine, GL renderer, scenario hash
+    provenance: dict[str, Any] | None = None
     error: str | None = None
     traceback: str | None = None
 
@@ -64,6 +72,8 @@ class RunResult:
                "family": self.family, "scenario_hash": self.scenario_hash, "passed": self.passed, "status": self.status, "metrics": self.metrics,
                "criteria": self.criteria, "sim_s": self.sim_s, "wall_s": self.wall_s, "frames": self.frames,
                "frames_expected": self.frames_expected, "parameters": self.parameters, "figures": self.figures}
+        if self.provenance is not None:
+            doc["provenance"] = self.provenance
         if self.error is not None:
             doc["error"], doc["traceback"] = self.error, self.traceback
         return doc
@@ -87,15 +97,21 @@ def evaluate(spec: ScenarioSpec, metrics: dict[str, float]) -> list[dict[str, An
 
 def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = None,
         rerun_path: Path | None = None, parameters: dict[str, Any] | None = None,
-        families: FamilyRegistry = FAMILIES) -> RunResult:
+        families: FamilyRegistry = FAMILIES, scenario_file: Path | None = None,
+        timeout_s: float | None = None) -> RunResult:
     """Run a validated scenario (from `loader.load`, with the same registry). Never raises for a failure of the run
-    itself: that becomes status 'error'."""
+    itself: that becomes status 'error'.
+
+    scenario_file: the YAML file the spec was loaded from, whose repository's commit the provenance records; by
+    default the file of that name under scenarios/suites/ (or that folder) when there is one."""
     seed = spec.seed if seed is None else seed
     result = RunResult(spec.name, seed, False, "error", scorer=spec.scorer, scenario_hash=spec.content_hash(),
                        parameters=dict(parameters or {}))
+    result.provenance = run_provenance(scenario_hash=result.scenario_hash,
+                                       scenario_file=scenario_file or _default_scenario_file(spec.name))
     t0 = time.perf_counter()
     try:
-        _simulate(spec, seed, result, out_dir, rerun_path, families)
+        _simulate(spec, seed, result, out_dir, rerun_path, families, t0, timeout_s)
         result.criteria = evaluate(spec, result.metrics)
         result.passed = all(c["passed"] for c in result.criteria)
         result.status = "passed" if result.passed else "failed"
@@ -113,8 +129,19 @@ def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = N
     return result
 
 
+def _default_scenario_file(name: str) -> Path:
+    from rigbench.scenarios.loader import SUITES_DIR
+
+    try:
+        candidate = SUITES_DIR / f"{name}.yaml"
+        return candidate if candidate.is_file() else SUITES_DIR
+    except (OSError, ValueError):
+        return SUITES_DIR
+
+
 def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | None, rerun_path: Path | None,
-              families: FamilyRegistry) -> None:
+              families: FamilyRegistry, t0: float, timeout_s: float | None) -> None:
+    deadline = t0 + timeout_s if timeout_s is not None else None
     family = families.for_scorer(spec.scorer)
     result.family = family.name
     spec = family.prepare(spec, seed)
@@ -126,6 +153,8 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
         truth_needs = truth_needs | TruthRequest(segmentation=True)
     suite = SensorSuite(world, sensor_config(spec, truth_needs), scenario=spec.name, seed=seed)
     try:
+        if result.provenance is not None and getattr(suite, "renderer", None) is not None:
+            result.provenance["machine"]["gl_renderer"] = gl_renderer()  # the suite's GL context is current now
         calibration = suite.calibration()
         ctx = RunContext(spec=spec, seed=seed, family=family, world=world, sensors=suite, calibration=calibration,
                          camera_rates_hz=camera_rates(spec), ptz_cameras=tuple(world.names.ptz), persons=persons)
@@ -149,6 +178,10 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
         control_every = max(1, int(round(1.0 / (CONTROL_RATE_HZ * dt))))
         control_dt = control_every * dt
         for step in range(steps):
+            # A deadline on the wall clock, looked at in the loop (not a signal: one can land where it is swallowed).
+            if deadline is not None and step % DEADLINE_CHECK_EVERY == 0 and time.perf_counter() > deadline:
+                raise RunTimeout(f"the run took longer than its timeout of {timeout_s:g} s (at sim time "
+                                 f"{world.time_s:.2f} s of {spec.duration_s:g} s)")
             if step % control_every == 0:
                 # The closed loop: what the host asked for after the last observation, applied before this step.
                 commands = host.commands() if host is not None else Commands()

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import re
 import reprlib
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import yaml
@@ -53,15 +55,22 @@ _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9]+[eE][-+]?[0-9]+$"), list("-+0123456789"))
 
 
-def load_text(text: str) -> Any:
-    """Parse one YAML document with the limits above. Raises yaml.YAMLError (UnsafeYamlError for the limits)."""
+@contextmanager
+def _bounded_loader(text: str) -> Iterator[_Loader]:
+    """A loader over `text` once its size is checked; disposed after use."""
     if len(text.encode("utf-8", "surrogatepass")) > MAX_BYTES:
         raise UnsafeYamlError(f"larger than {MAX_BYTES} bytes: refused")
     loader = _Loader(text)
     try:
-        data = loader.get_single_data()
+        yield loader
     finally:
         loader.dispose()
+
+
+def load_text(text: str) -> Any:
+    """Parse one YAML document with the limits above. Raises yaml.YAMLError (UnsafeYamlError for the limits)."""
+    with _bounded_loader(text) as loader:
+        data = loader.get_single_data()
     size = _expanded_size(data, {})
     if size > MAX_NODES:
         raise UnsafeYamlError(f"expands to {size} values (aliases nested in aliases); at most {MAX_NODES}")
@@ -91,3 +100,50 @@ def load_bytes(raw: bytes) -> Any:
 def short_repr(value: Any) -> str:
     """A bounded repr for error messages: never expands a large or deeply nested value."""
     return _SHORT.repr(value)
+
+
+def compose_marks(text: str) -> dict[tuple[Any, ...], tuple[int, int]]:
+    """Where each value of a document is written: data path -> (line, column), both 1-based.
+
+    A mapping entry is marked at its key, a list item at the item. Composed with the same loader and limits as
+    load_text (nothing is constructed); a node reached again through an alias is not walked twice, so its paths
+    fall back to the alias's own mark (the caller looks up the nearest marked ancestor). Raises yaml.YAMLError.
+    """
+    with _bounded_loader(text) as loader:
+        root = loader.get_single_node()
+    marks: dict[tuple[Any, ...], tuple[int, int]] = {}
+    if root is None:
+        return marks
+    seen: set[int] = set()
+    stack: list[tuple[tuple[Any, ...], yaml.Node]] = [((), root)]
+    marks[()] = (root.start_mark.line + 1, root.start_mark.column + 1)
+    while stack:
+        path, node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        children: list[tuple[tuple[Any, ...], yaml.Node]] = []
+        if isinstance(node, yaml.MappingNode):
+            for key, value in node.value:
+                if not isinstance(key, yaml.ScalarNode):
+                    continue
+                child = (*path, _key(key))
+                marks.setdefault(child, (key.start_mark.line + 1, key.start_mark.column + 1))
+                children.append((child, value))
+        elif isinstance(node, yaml.SequenceNode):
+            for i, value in enumerate(node.value):
+                child = (*path, i)
+                marks.setdefault(child, (value.start_mark.line + 1, value.start_mark.column + 1))
+                children.append((child, value))
+        stack += reversed(children)  # walked in document order: an anchor is walked where it is written
+    return marks
+
+
+def _key(node: yaml.ScalarNode) -> Any:
+    """A mapping key as the loader would construct it (`0:` is the int 0, `a:` the str 'a')."""
+    if node.tag == "tag:yaml.org,2002:int":
+        try:
+            return int(node.value.replace("_", ""), 0)
+        except ValueError:
+            return node.value
+    return node.value

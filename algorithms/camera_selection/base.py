@@ -63,7 +63,9 @@ class Selection:
     main_camera: str  # the camera to use from now on
     blocked: bool  # the main view (before any switch at this tick) was judged blocked at this frame
     scores: Mapping[str, float]  # per camera, higher = better (for logging and plots, not a probability)
-    debug: Mapping[str, Any]  # method-specific: histograms, queues, keypoints (read-only arrays)
+    debug: Mapping[str, Any]  # method-specific, for pictures only: histograms, queues, keypoints (read-only arrays)
+    # The segment this tick closed, for methods that decide per segment (paper 001); None at every other tick.
+    segment: SegmentSelection | None = None
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -344,8 +344,9 @@ def step(
         blocked=False,  # this method ranks views; it has no notion of a blocked view
         # the running mean of the current segment; at a segment's last tick, that segment's score
         scores=MappingProxyType(dict(running)),
-        debug=MappingProxyType({"cameras": debug_cams, "segment": finished, "segment_index": state.segment.index,
+        debug=MappingProxyType({"cameras": debug_cams, "segment_index": state.segment.index,
                                 "segment_tick": state.segment.ticks}),
+        segment=finished,
     )
     return new_state, selection
 
@@ -386,6 +387,6 @@ class FeatureLifetimeSelector:
 
     def step(self, frames: Mapping[str, Frame]) -> Selection:
         self._state, selection = step(self.state, frames, self.params, self._sift)
-        if selection.debug["segment"] is not None:
-            self._segments.append(selection.debug["segment"])
+        if selection.segment is not None:
+            self._segments.append(selection.segment)
         return selection

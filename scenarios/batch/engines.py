@@ -3,8 +3,8 @@
 Why not multiprocessing.Pool or ProcessPoolExecutor: a run past its timeout must be killed, and neither can kill
 one task without breaking the pool. Here each worker is a spawn Process with its own pipe and its own GL context
 (never fork after GL: a forked child of a process that made a GL context hangs); a worker that overruns is killed
-and replaced, a worker that dies is recorded and replaced, and the others go on. Workers live for many runs, so the ~1 s of importing
-mujoco, dm_control and OpenCV is paid once per worker, not once per run.
+and replaced, a worker that dies is recorded and replaced, and the others go on. Workers live for many runs, so
+the ~1 s of importing mujoco, dm_control and OpenCV is paid once per worker, not once per run.
 
 Workers die with the batch: each asks Linux for SIGKILL when its parent dies (prctl PR_SET_PDEATHSIG), and a
 thread in it polls os.getppid() as well (other systems, and the moment before the prctl), so a batch killed by

@@ -22,6 +22,7 @@ from rigbench.scenarios import __version__
 from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.batch.contract import SUMMARY_FILE, scenario_key
 from rigbench.scenarios.batch.plan import Plan, PlannedRun
+from rigbench.scenarios.provenance import batch_provenance
 
 FIXED_COLUMNS = ("run_id", "scenario", "variant", "seed", "parameters", "status", "passed", "wall_s", "error")
 TIMING_COLUMNS = ("wall_s", "rtf")  # excluded from determinism comparisons and from baselines
@@ -119,9 +120,12 @@ def summary(plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) ->
             "pass_rate": n_passed / len(group),
             "metrics": {m: metric_stats([_number(d["metrics"][m]) for d in scored if m in d.get("metrics", {})])
                         for m in names}}
+    # provenance: the libraries and machine of the first run (by run_id) that recorded them, and every distinct
+    # library version over the runs (`libraries_seen`), which the gate compares with its baseline's.
+    provenance = batch_provenance(doc for _, doc in sorted(results, key=lambda pair: pair[0].run_id))
     return {"suite": plan.suite, "rigbench": __version__, "planned": len(plan.runs), "runs": len(results),
             "passed": statuses.count("passed"), "failed": statuses.count("failed"),
-            "errors": statuses.count("error"), "scenarios": scenarios}
+            "errors": statuses.count("error"), "provenance": provenance, "scenarios": scenarios}
 
 
 def write_summary(out_dir: Path, plan: Plan, results: Sequence[tuple[PlannedRun, dict[str, Any]]]) -> dict[str, Any]:

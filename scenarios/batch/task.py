@@ -65,7 +65,7 @@ def execute_run(run: PlannedRun, run_dir: Path) -> dict[str, Any]:
 
     A scenario file that fails to load is an errored run (the ScenarioError text is its error), not a batch abort.
     """
-    from rigbench.scenarios.loader import load
+    from rigbench.scenarios.loader import load, resolve
     from rigbench.scenarios.runner import run as run_scenario
 
     t0 = time.perf_counter()
@@ -76,7 +76,8 @@ def execute_run(run: PlannedRun, run_dir: Path) -> dict[str, Any]:
                              traceback.format_exc(), wall_s=time.perf_counter() - t0)
         write_json(Path(run_dir) / METRICS_FILE, doc)
         return doc
-    result = run_scenario(spec, seed=run.seed, out_dir=Path(run_dir), parameters=run.parameters)
+    result = run_scenario(spec, seed=run.seed, out_dir=Path(run_dir), parameters=run.parameters,
+                          scenario_file=resolve(run.source))
     return result.to_json()
 
 

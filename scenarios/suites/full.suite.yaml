@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/suite.schema.json
 name: full
 description: Every scenario at its own settings (full length and resolution), seeds 0-4.
 seeds: [0, 1, 2, 3, 4]

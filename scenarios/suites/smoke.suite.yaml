@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schemas/suite.schema.json
 name: smoke
 description: |
   Every scenario family, short and at small resolution: CI runs it (`rigbench batch smoke`); it must stay under

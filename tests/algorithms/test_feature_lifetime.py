@@ -123,7 +123,7 @@ def tracking_run() -> tuple[list, fl.FeatureLifetimeSelector]:
 
 def test_camera_changes_only_at_segment_ends(tracking_run):
     selections, policy = tracking_run
-    ends = [k for k, s in enumerate(selections) if s.debug["segment"] is not None]
+    ends = [k for k, s in enumerate(selections) if s.segment is not None]
     assert ends == [4, 9, 14]
     changes = [k for k in range(1, len(selections)) if selections[k].main_camera != selections[k - 1].main_camera]
     assert set(changes) <= set(ends)

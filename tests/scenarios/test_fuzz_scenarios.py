@@ -94,7 +94,7 @@ def stub_run(monkeypatch):
     """The runner replaced by a stub that writes what a run would; records that it was reached."""
     calls = []
 
-    def fake_run(spec, *, seed=None, out_dir=None, rerun_path=None, parameters=None, families=None):
+    def fake_run(spec, *, seed=None, out_dir=None, rerun_path=None, parameters=None, families=None, **_):
         calls.append(spec.name)
         result = runner.RunResult(spec.name, spec.seed if seed is None else seed, True, "passed", scorer=spec.scorer)
         if out_dir is not None:

@@ -414,3 +414,41 @@ def test_the_runners_own_results_pass_their_baseline_and_a_moved_metric_fails(re
     _edit_expected(baseline, "drive/office_loop", "odom_ate_m", odom["expected"] - 2 * odom["tolerance"])
     result = invoke("check", real_batch, "--baseline", baseline)
     assert result.exit_code == 1 and "drive/office_loop:odom_ate_m" in result.output
+
+
+# ------------------------------------------------------------------------------------------------- provenance
+
+
+def _with_libraries(path: Path, libraries: dict[str, str]) -> None:
+    doc = json.loads(path.read_text())
+    doc["provenance"] = {"libraries": dict(libraries), "machine": {"cpu_count": 2},
+                         "libraries_seen": {k: [v] for k, v in libraries.items()}}
+    path.write_text(json.dumps(doc))
+
+
+def test_a_baseline_records_the_batchs_provenance(batch: Path, tmp_path: Path) -> None:
+    _with_libraries(batch / "summary.json", {"numpy": "2.4.6", "mujoco": "4.0.1"})
+    doc = json.loads(_baseline_of(batch, tmp_path).read_text())
+    assert doc["provenance"]["libraries"] == {"numpy": "2.4.6", "mujoco": "4.0.1"}
+    assert doc["provenance"]["libraries_seen"] == {"numpy": ["2.4.6"], "mujoco": ["4.0.1"]}
+    assert load_baseline(tmp_path / "baseline.json")  # still a valid baseline
+
+
+def test_other_library_versions_warn_but_do_not_fail(batch: Path, tmp_path: Path) -> None:
+    _with_libraries(batch / "summary.json", {"numpy": "2.4.6", "mujoco": "4.0.1"})
+    baseline = _baseline_of(batch, tmp_path)
+    same = invoke("check", batch, "--baseline", baseline)
+    assert same.exit_code == 0 and "different library versions" not in same.output
+    _with_libraries(batch / "summary.json", {"numpy": "2.5.0", "mujoco": "4.0.1"})
+    moved = invoke("check", batch, "--baseline", baseline)
+    assert moved.exit_code == 0, moved.output
+    assert "warning" in moved.output and "numpy: baseline 2.4.6, batch 2.5.0" in moved.output
+    assert "mujoco" not in moved.output.split("warning", 1)[1].split("\n")[0]
+
+
+def test_a_baseline_without_provenance_gives_no_warning(batch: Path, tmp_path: Path) -> None:
+    baseline = _baseline_of(batch, tmp_path)  # the fixture summary has no provenance: neither has the baseline
+    assert "provenance" not in json.loads(baseline.read_text())
+    _with_libraries(batch / "summary.json", {"numpy": "2.5.0"})
+    result = invoke("check", batch, "--baseline", baseline)
+    assert result.exit_code == 0 and "different library versions" not in result.output

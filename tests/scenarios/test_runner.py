@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -39,6 +40,18 @@ def test_result_document_has_the_design_schema(short_spec, tmp_path: Path) -> No
     assert m["odom_ate_m"] < 0.05 and m["rtf"] > 0
     names = {c["metric"] for c in doc["criteria"]}
     assert {"odom_ate_m", "frames_ratio_min"} <= names
+    assert m["odom_rpe_trans_m_per_m"] >= 0 and m["odom_rpe_rot_deg_per_m"] >= 0 and "odom_drift_percent" not in m
+    prov = doc["provenance"]
+    assert prov["scenario_hash"] == doc["scenario_hash"] == short_spec.content_hash()
+    assert prov["rigbench"] == doc["rigbench"]
+    assert set(prov["libraries"]) == {"mujoco", "opencv", "numpy", "open3d", "gtsam", "rerun"}
+    assert prov["libraries"]["mujoco"] is not None and prov["libraries"]["numpy"] is not None
+    assert prov["machine"]["gl_backend"] == os.environ.get("MUJOCO_GL")
+    assert prov["machine"]["cpu_count"] >= 1
+    # Read while the sensor suite's context was current: the renderer string (llvmpipe, a GPU's name, ...).
+    assert isinstance(prov["machine"]["gl_renderer"], str) and prov["machine"]["gl_renderer"]
+    if prov["git"] is not None:  # a checkout (an installed wheel has no repository)
+        assert len(prov["git"]["commit"]) == 40 and isinstance(prov["git"]["dirty"], bool)
 
 
 def test_same_scenario_and_seed_give_identical_metrics(short_spec) -> None:

@@ -94,7 +94,7 @@ class CameraSelectScorer:
             self._prev[c] = (T_cam, poses)
         self.tracking.push(selection.stamp_s, tracking)
         self.identification.push(selection.stamp_s, identification)
-        segment = selection.debug.get("segment") if selection.debug else None
+        segment = selection.segment
         if isinstance(segment, SegmentSelection):
             self.method_segments.append(segment)
         self._fallback_segment(selection)

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from rigbench.algorithms.types import Observation
-from rigbench.scenarios.families.common.trajectory import ate_translation_rmse_m, path_length_m
+from rigbench.scenarios.families.common.trajectory import ate_translation_rmse_m, path_length_m, rpe_per_metre
 from rigbench.sim.conventions import wrap_angle
 from rigbench.scenarios.context import RunContext
 from rigbench.sim.ground_truth import Truth
@@ -45,6 +45,7 @@ class DriveScorer:
             "odom_ate_m": ate_translation_rmse_m(self.stamps_s, self.T_true, self.T_odom, align=False),
             "odom_ate_aligned_m": ate_translation_rmse_m(self.stamps_s, self.T_true, self.T_odom, align=True),
             "odom_heading_drift_deg": abs(math.degrees(wrap_angle(self.heading_odom[-1] - self.heading_true[-1]))),
-            "odom_drift_percent": 100.0 * drift / length if length > 0 else 0.0,
+            "odom_rpe_trans_m_per_m": rpe_per_metre(self.stamps_s, self.T_true, self.T_odom),
+            "odom_rpe_rot_deg_per_m": rpe_per_metre(self.stamps_s, self.T_true, self.T_odom, rotation=True),
             "path_length_m": length,
         }

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 name: camera_select/hrc_testbed
 description: |
   Paper 001's test bed in simulation: a fenced manufacturing cell with two static robot arms, coloured bricks with

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 name: camera_switch/dynamic_forward
 description: |
   Paper 000, section 5.2 (dynamic test, Fig. 6). The PatrolBot drives forward at 0.3 m/s along the textured

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 name: camera_switch/dynamic_forward_stop
 description: |
   Paper 000, section 5.2 as the paper ran it: the robot drives forward at 0.3 m/s with the front camera as its main

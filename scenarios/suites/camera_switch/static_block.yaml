@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 name: camera_switch/static_block
 description: |
   Paper 000, section 5.1 (static test). The PatrolBot stands in the textured lab with its four-unit Guidance rig at

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 name: camera_switch/static_block_hand
 description: |
   Paper 000, section 5.1, the hand variant: the robot stands in the lab with the front camera as its main view; a

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../schemas/scenario.schema.json
 name: drive/office_loop
 description: |
   The PatrolBot with the four-unit Guidance rig, the RGB-D sensor and the floor camera drives a closed loop of
