@@ -64,14 +64,19 @@ def set_to_overrides(values: Mapping[str, Any] | None) -> list[str]:
         if not isinstance(key, str):
             raise RigbenchError("set", repr(key), "keys of set={...} are dotted field names (strings), such as "
                                 "'rig.width_px'")
-        text = yaml.safe_dump(value, default_flow_style=True, width=math.inf, allow_unicode=True)
+        try:  # numpy scalars and arrays (a sweep's np.linspace) are plain numbers and lists to a scenario file
+            plain = value.tolist() if hasattr(value, "tolist") else value
+            text = yaml.safe_dump(plain, default_flow_style=True, width=math.inf, allow_unicode=True)
+        except yaml.YAMLError as exc:
+            raise RigbenchError("set", key, f"a {type(value).__name__} is not a value a scenario file can hold: "
+                                f"{exc}") from None
         if text.endswith("\n...\n"):  # a plain scalar ends its document explicitly
             text = text[: -len("...\n")]
         out.append(f"{key}={text.strip()}")
     return out
 
 
-def load(scenario: str | Path, set: Mapping[str, Any] | None = None, *,  # noqa: A002 - the issue's name
+def load(scenario: str | Path, set: Mapping[str, Any] | None = None, *,  # noqa: A002 - the name the API documents
          overrides: Sequence[str] = (), plugins: bool = True) -> ScenarioSpec:
     """The validated scenario: a name (`camera_switch/static_block`) or a YAML file, with `overrides` ("key=value"
     strings, as `--set`) and then `set` applied. plugins=False refuses a file that names its method by import path,
@@ -328,13 +333,17 @@ def check(results: BatchResult | str | Path | Mapping[str, Any],
         summary = read_summary(Path(results))
     else:
         summary = results
+        if not isinstance(summary, Mapping) and not hasattr(summary, "suite"):
+            raise GateInputError("results", "(top level)", f"expected a batch result, a batch folder or a summary "
+                                 f"mapping, got a {type(summary).__name__}")
     if baseline is None or isinstance(baseline, (str, Path)):
         path = baseline
         if path is None:
             suite = summary.suite if hasattr(summary, "suite") else summary.get("suite")
             path = default_baseline_path(suite)
             if path is None:
-                raise GateInputError("summary", "suite", "the batch has no suite name: pass baseline=FILE")
+                raise GateInputError("summary", "suite", "the batch has no suite name: pass baseline=FILE" if not suite
+                                     else f"suite name {suite!r} is not a plain name: pass baseline=FILE")
         expected = load_baseline(Path(path))
     else:
         expected = baseline

@@ -145,6 +145,8 @@ def run_cmd(
     plugins: Annotated[bool, typer.Option("--plugins/--no-plugins", help=PLUGINS_HELP)] = True,
     json_out: Annotated[bool, typer.Option("--json", help="print the result (the metrics.json document, NaN as "
                                            "null) on stdout; the table goes to stderr")] = False,
+    profile: Annotated[bool, typer.Option("--profile", help="also print where the run's wall time went, by stage "
+                                          "(metrics.json holds it too: stages_s)")] = False,
 ) -> None:
     from rigbench.scenarios import api
 
@@ -168,6 +170,8 @@ def run_cmd(
     for k, v in result.metrics.items():
         table.add_row(k, f"{v:.4g}")
     tables.print(table)
+    if profile:
+        tables.print(_profile_table(result.stages_s, result.wall_s, result.sim_s))
     for c in result.criteria:
         mark = {"success": "[green]success[/]", "acceptable": "[yellow]acceptable[/]"}.get(c["level"], "[red]FAILED[/]")
         tables.print(f"  {c['metric']} = {c['actual']}  (success {c['success']}"
@@ -183,6 +187,19 @@ def run_cmd(
     if json_out:
         _print_json(result.to_json())
     raise typer.Exit(result.exit_code)
+
+
+def _profile_table(stages_s: dict[str, float], wall_s: float, sim_s: float) -> Table:
+    """Seconds and share of the run's wall time per stage, and the real-time factor each stage alone would allow."""
+    table = Table("stage", "wall [s]", "share", "ms per sim second",
+                  title=f"where the time went: {wall_s:.2f} s wall for {sim_s:.2f} s of sim time")
+    for stage, seconds in stages_s.items():
+        share = seconds / wall_s if wall_s > 0 else 0.0
+        per_sim_ms = 1e3 * seconds / sim_s if sim_s > 0 else 0.0
+        table.add_row(stage, f"{seconds:.3f}", f"{100 * share:.1f} %", f"{per_sim_ms:.1f}")
+    rest = wall_s - sum(stages_s.values())
+    table.add_row("(outside the stages)", f"{rest:.3f}", f"{100 * rest / wall_s:.1f} %" if wall_s > 0 else "-", "")
+    return table
 
 
 @app.command("batch")

@@ -76,8 +76,8 @@ def _git(folder: Path, *args: str) -> str | None:
     return proc.stdout if proc.returncode == 0 else None
 
 
-@functools.cache
 def _git_state(folder: str) -> dict[str, Any] | None:
+    # Asked per run, never cached: in a notebook the files change between runs (two git calls, a few milliseconds).
     path = Path(folder)
     if not path.is_dir():
         return None

@@ -34,6 +34,11 @@ from rigbench.sim.seeding import rng_for
 from rigbench.sim.sensors import SensorSuite
 
 CONTROL_RATE_HZ = 50.0
+# Where a run's wall time goes, in the order of the loop (`rigbench run --profile` prints them). render,
+# sensor_models and sensors_other are measured inside the sensor suite (sim/sensors.py); build is everything before
+# the first step (world, sensors, host, scorer); finish is the scorer's metrics, tables and figures at the end.
+STAGES = ("build", "control", "people", "render", "sensor_models", "sensors_other", "method", "scorer", "recording",
+          "physics", "finish")
 DEADLINE_CHECK_EVERY = 50  # physics steps between looks at the clock (0.1 s of sim time at 2 ms)
 
 
@@ -58,6 +63,8 @@ class RunResult:
     frames_expected: dict[str, int] = field(default_factory=dict)
     parameters: dict[str, Any] = field(default_factory=dict)
     figures: list[str] = field(default_factory=list)  # PNGs the run wrote next to metrics.json
+    # Wall seconds per stage of the run (STAGES); machine-dependent, so not metrics: never baselined or gated.
+    stages_s: dict[str, float] = field(default_factory=dict)
     # provenance.run_provenance: versions, git state of the scenario's folder, machine, GL renderer, scenario hash
     provenance: dict[str, Any] | None = None
     error: str | None = None
@@ -71,7 +78,8 @@ class RunResult:
         doc = {"scenario": self.scenario, "seed": self.seed, "rigbench": __version__, "scorer": self.scorer,
                "family": self.family, "scenario_hash": self.scenario_hash, "passed": self.passed, "status": self.status, "metrics": self.metrics,
                "criteria": self.criteria, "sim_s": self.sim_s, "wall_s": self.wall_s, "frames": self.frames,
-               "frames_expected": self.frames_expected, "parameters": self.parameters, "figures": self.figures}
+               "frames_expected": self.frames_expected, "parameters": self.parameters, "figures": self.figures,
+               "stages_s": self.stages_s}
         if self.provenance is not None:
             doc["provenance"] = self.provenance
         if self.error is not None:
@@ -177,28 +185,40 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
         steps = int(round(spec.duration_s / dt))
         control_every = max(1, int(round(1.0 / (CONTROL_RATE_HZ * dt))))
         control_dt = control_every * dt
+        clock = time.perf_counter
+        spent = dict.fromkeys(STAGES, 0.0)
+        spent["build"] = clock() - t0
         for step in range(steps):
             # A deadline on the wall clock, looked at in the loop (not a signal: one can land where it is swallowed).
             if deadline is not None and step % DEADLINE_CHECK_EVERY == 0 and time.perf_counter() > deadline:
                 raise RunTimeout(f"the run took longer than its timeout of {timeout_s:g} s (at sim time "
                                  f"{world.time_s:.2f} s of {spec.duration_s:g} s)")
+            t = clock()
             if step % control_every == 0:
                 # The closed loop: what the host asked for after the last observation, applied before this step.
                 commands = host.commands() if host is not None else Commands()
                 motion.update(world, control_dt, commands.wheels)
                 for name, head in heads.items():
                     head.step(commands.ptz.get(name), control_dt)
+            t, spent["control"] = clock(), spent["control"] + clock() - t
             if people is not None:
                 people.update(world.time_s)
-            obs, truth = suite.capture(step)
+                t, spent["people"] = clock(), spent["people"] + clock() - t
+            obs, truth = suite.capture(step)  # its stages are counted inside the suite
+            t = clock()
             output = None
             if host is not None and (obs.frames or obs.odometry is not None or obs.ranges):
                 output = host.step(obs)
+                t, spent["method"] = clock(), spent["method"] + clock() - t
             if truth is not None:
                 series = scorer.observe(obs, truth, output)
+                t, spent["scorer"] = clock(), spent["scorer"] + clock() - t
                 if recording is not None:
                     recording.log(obs, truth, series, output)
+                    t, spent["recording"] = clock(), spent["recording"] + clock() - t
             world.step()
+            spent["physics"] += clock() - t
+        t = clock()
         metrics = dict(scorer.finish(Path(out_dir) if out_dir is not None else None))
         metrics.update(motion.metrics())
         expected = suite.expected(steps)
@@ -211,6 +231,9 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
             result.figures = [name for name in family.figures if (Path(out_dir) / name).is_file()]
         if recording is not None:
             recording.log_metrics(result.metrics)
+        spent["finish"] = clock() - t
+        spent.update(suite.seconds)
+        result.stages_s = {stage: round(spent[stage], 4) for stage in STAGES}
     finally:
         suite.close()
         if recording is not None:

@@ -23,6 +23,7 @@ import yaml
 
 MAX_BYTES = 1 << 20  # 1 MiB: the largest committed scenario file is about 5 KB
 MAX_ALIASES = 100
+MAX_DEPTH = 64  # nesting levels; the deepest committed scenario has 6 (PyYAML and the checks recurse per level)
 MAX_NODES = 200_000  # items of the expanded document; the largest committed scenario has about 300
 
 _SHORT = reprlib.Repr()
@@ -40,6 +41,7 @@ class _Loader(yaml.SafeLoader):
     def __init__(self, stream: str) -> None:
         super().__init__(stream)
         self._aliases = 0
+        self._depth = 0
 
     def compose_node(self, parent, index):  # noqa: ANN001 - PyYAML's signature
         if self.check_event(yaml.AliasEvent):
@@ -47,7 +49,13 @@ class _Loader(yaml.SafeLoader):
             if self._aliases > MAX_ALIASES:
                 raise UnsafeYamlError(f"more than {MAX_ALIASES} alias references (*name): refused, scenario files "
                                       "need none")
-        return super().compose_node(parent, index)
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise UnsafeYamlError(f"nested deeper than {MAX_DEPTH} levels: refused")
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
 # YAML 1.2 core schema floats that YAML 1.1 misses: an exponent without a dot (1e308, -2E-3, 5e+2).
@@ -63,6 +71,8 @@ def _bounded_loader(text: str) -> Iterator[_Loader]:
     loader = _Loader(text)
     try:
         yield loader
+    except RecursionError:  # PyYAML's scanner recurses on flow collections before composing: [[[[...]]]]
+        raise UnsafeYamlError(f"nested deeper than {MAX_DEPTH} levels: refused") from None
     finally:
         loader.dispose()
 

@@ -7,6 +7,7 @@ and the Truth of the same instant (what only the simulator knows), separately.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -112,6 +113,9 @@ class SensorSuite:
             ultrasonic = UltrasonicRanges(world, params, rng_for(scenario, seed, "ultrasonic"))
             self._range_devices.append(("ultrasonic", Rate(params.rate_hz, dt), ultrasonic.scan))
         self.delivered: dict[str, int] = {name: 0 for name in self.sensor_names()}
+        # Wall seconds spent in capture(), by stage: drawing and reading back, the noise and depth models, the rest
+        # (encoders, ranges, truth). The runner reports them per run (metrics.json `stages_s`).
+        self.seconds: dict[str, float] = {"render": 0.0, "sensor_models": 0.0, "sensors_other": 0.0}
 
     # -- construction -------------------------------------------------------------------------------------------
     def _add_rig(self, rig: RigConfig, dt: float, sensors: SensorConfig) -> None:
@@ -176,6 +180,7 @@ class SensorSuite:
     # -- capture ------------------------------------------------------------------------------------------------
     def capture(self, step: int) -> tuple[Observation, Truth | None]:
         """Read every sensor due at this physics step. Truth comes with any camera frame or odometry sample."""
+        t0 = time.perf_counter()
         world = self.world
         stamp = world.time_s
         due = self.due_cameras(step)
@@ -186,6 +191,9 @@ class SensorSuite:
         if due and self.renderer is not None:
             # A stereo unit's right camera runs at the left's rate, so a stereo pair is always due together.
             by_camera = self.renderer.render(world.data, [self._cameras[n].request.camera for n in due])
+            t_rendered = time.perf_counter()
+            self.seconds["render"] += t_rendered - t0
+            t0 = t_rendered
             views = {n: by_camera[self._cameras[n].request.camera] for n in due}
             # Right cameras first, so stereo matching runs on the same noisy images the robot receives.
             for name in sorted(due, key=lambda n: not n.endswith("/right")):
@@ -197,6 +205,9 @@ class SensorSuite:
                     if views[name].depth_m is not None:
                         true_depth[name] = views[name].depth_m
                 self.delivered[name] += 1
+            t_models = time.perf_counter()
+            self.seconds["sensor_models"] += t_models - t0
+            t0 = t_models
         odometry = None
         if self._encoders is not None and self._odom_rate.due(step):
             ticks = self._encoders.read(stamp, *world.wheel_angles_rad())
@@ -209,6 +220,7 @@ class SensorSuite:
                 self.delivered[name] += 1
         obs = Observation(stamp, step, frames, odometry, ranges)
         truth = self.truth(step, segmentation, true_depth, clean) if (frames or odometry) else None
+        self.seconds["sensors_other"] += time.perf_counter() - t0
         return obs, truth
 
     def _frame(self, name: str, views: dict, delivered: dict[str, Frame], step: int, stamp: float) -> Frame:

@@ -1,5 +1,5 @@
-"""The layering rules of /work/shared/ARCHITECTURE.md ("Rules the architecture tests hold"), each checked over the real
-tree, and each checker shown a planted violation so that a broken checker cannot pass silently.
+"""The architecture rules of README.md ("How it is built"), as tests: each rule over the real tree, and each checker
+shown a planted violation so that a broken checker cannot pass silently.
 
 The algorithms boundary (rule 5: rigbench.algorithms imports nothing of sim, scenarios, mujoco, dm_control) is held
 by test_boundaries.py, with the same reader (imports.py).

@@ -149,3 +149,13 @@ def test_the_readme_sweep_runs_as_printed(tmp_path: Path) -> None:
     assert str(pngs[0]) in proc.stdout
     values = re.search(r"\{(.*)\}", proc.stdout).group(1)
     assert len(values.split(",")) == 5 and "nan" not in values  # every run switched
+
+
+def test_numpy_values_in_set_are_plain_numbers() -> None:
+    import numpy as np
+
+    spec = rigbench.load("drive/office_loop", set={"duration_s": np.float64(2.5), "rig.units": np.array(["front"]),
+                                                  "rig.depth_units": ["front"]})
+    assert spec.duration_s == 2.5 and spec.rig.units == ("front",)
+    with pytest.raises(rigbench.RigbenchError):
+        rigbench.load("drive/office_loop", set={"duration_s": object()})

@@ -1,4 +1,4 @@
-"""rigbench batch killed from outside (issue 14, item 6): workers die with their parent, SIGTERM is handled like
+"""rigbench batch killed from outside: workers die with their parent, SIGTERM is handled like
 Ctrl-C, and a second batch on the same --out is refused while the first runs. Both tests failed before the fix:
 the workers of a SIGKILLed batch went on under PID 1, and SIGTERM killed the parent with nothing written."""
 

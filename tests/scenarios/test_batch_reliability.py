@@ -1,4 +1,4 @@
-"""rigbench batch, reliability review (issue 14): ids and seeds validated up front and bounded, plans bounded,
+"""rigbench batch, reliability review : ids and seeds validated up front and bounded, plans bounded,
 `--resume` that re-runs stale or malformed results, the `--out` lock, and the Ray address check.
 
 Every test here was written against the code before the fix and failed there. The tiny scenarios are those of

@@ -268,3 +268,15 @@ def test_a_suite_name_cannot_pick_paths_outside_its_folders(tmp_path: Path) -> N
         expand([str(suite)])
     assert default_baseline_path("../../escape") is None and default_baseline_path("/etc/x") is None
     assert default_baseline_path("smoke").name == "smoke.json"
+
+
+def test_deep_nesting_is_refused_not_a_recursion_error(tmp_path: Path) -> None:
+    deep = "[" * 2000 + "]" * 2000
+    for text in (f"name: deep\nduration_s: 1\ntags: {deep}\n",
+                 "name: deep\nduration_s: 1\ntags:\n" + "".join("  " * i + "- \n" for i in range(1, 200))):
+        with pytest.raises(ScenarioError) as info:
+            load(str(_write(tmp_path, text)))
+        assert "nested deeper" in info.value.message
+    with pytest.raises(ScenarioError) as info:
+        load("drive/office_loop", [f"tags={deep}"])
+    assert info.value.field.startswith("--set") and "nested deeper" in info.value.message

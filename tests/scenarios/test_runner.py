@@ -91,3 +91,14 @@ def test_rerun_recording_verifies(short_spec, tmp_path: Path) -> None:
     rerun = shutil.which("rerun") or str(Path(__import__("sys").executable).parent / "rerun")
     proc = subprocess.run([rerun, "rrd", "verify", str(rrd)], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_the_wall_time_is_accounted_for_by_stage(short_spec, tmp_path: Path) -> None:
+    from rigbench.scenarios.runner import STAGES
+
+    result = run(short_spec, out_dir=tmp_path / "run")
+    stages = result.stages_s
+    assert list(stages) == list(STAGES) and all(v >= 0 for v in stages.values())
+    # The stages are measured inside the run, so together they cannot exceed it; rendering happened and took time.
+    assert sum(stages.values()) <= result.wall_s + 1e-3 and stages["render"] > 0 and stages["physics"] > 0
+    assert json.loads((tmp_path / "run" / "metrics.json").read_text())["stages_s"] == stages
