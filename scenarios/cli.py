@@ -17,6 +17,7 @@ from typing import Annotated, NoReturn, Optional  # noqa: E402
 
 import typer  # noqa: E402
 from rich.console import Console  # noqa: E402
+from rich.markup import escape  # noqa: E402
 from rich.table import Table  # noqa: E402
 
 from rigbench.scenarios.errors import EXIT_BAD_INPUT, ScenarioError  # noqa: E402
@@ -57,7 +58,7 @@ def _load_or_exit(scenario: str, overrides: list[str] | None, *, plugins: bool =
 
 
 def _bad_input(exc: Exception) -> NoReturn:
-    console.print(f"[bold red]error:[/] {exc}", highlight=False)
+    console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
     raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
@@ -96,7 +97,7 @@ def _list_suite(suite: str, *, plugins: bool, json_out: bool = False) -> None:
     try:
         doc = api.suite_runs(suite, plugins=plugins)
     except ScenarioError as exc:
-        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     table = Table("scenario", "variant", "seeds", "duration [s]", "overrides",
                   title=f"suite {doc['suite']}: {doc['runs']} runs")
@@ -177,7 +178,8 @@ def run_cmd(
         tables.print(f"  {c['metric']} = {c['actual']}  (success {c['success']}"
                      f"{', acceptable ' + c['acceptable'] if c['acceptable'] else ''}): {mark}")
     if result.error:
-        console.print(f"[bold red]run failed:[/] {result.error}\n{result.traceback}")
+        console.print(f"[bold red]run failed:[/] {escape(result.error)}\n{escape(result.traceback or '')}",
+                      highlight=False, soft_wrap=True)
     wrote = [str(out / "metrics.json")]
     if rerun is not None and result.status != "error" and rerun.is_file():
         wrote.append(str(rerun))
@@ -238,7 +240,7 @@ def batch_cmd(
         api.check_engine(engine, address=address, trusted_cluster=trusted_cluster)
         plan = api.plan(targets, seeds=seeds, overrides=set_ or [])
     except ScenarioError as exc:
-        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     out = out or Path("out/batch") / (plan.suite or "adhoc")
     workers = workers or os.cpu_count() or 1
@@ -248,7 +250,7 @@ def batch_cmd(
         outcome = run_batch(plan, out, engine=engine, workers=workers, timeout_s=timeout, address=address,
                             resume=resume, console=console, trusted_cluster=trusted_cluster)
     except (RayUnavailableError, ConnectionError, PlanError) as exc:  # Ray refused or unreachable, --out locked  # Ray not installed, not on loopback, cluster unreachable
-        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     verdict = "interrupted" if outcome.interrupted else "done"
     console.print(f"{verdict}: {outcome.passed} passed, {outcome.failed} failed, {outcome.errors} errors"
@@ -342,7 +344,7 @@ def bench_batch_cmd(
     try:
         result = bench_batch(suite=suite, seeds=parse_seeds(seeds) if seeds is not None else None, ray=ray)
     except PlanError as exc:
-        console.print(f"[bold red]error:[/] {exc}", highlight=False)
+        console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     _report(result, json_out)
 
