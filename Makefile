@@ -27,8 +27,9 @@ $(BIN)/.installed: pyproject.toml constraints.txt .ci/system-deps
 setup: $(BIN)/.installed
 	@mkdir -p $(MESA_SHADER_CACHE_DIR) $(XDG_CONFIG_HOME) $(XDG_DATA_HOME)
 
+# --force: running the demo again replaces the previous one (rigbench refuses a non-empty --out without it).
 demo: setup
-	$(BIN)/rigbench run drive/office_loop --out out/demo --rerun out/demo/recording.rrd
+	$(BIN)/rigbench run drive/office_loop --out out/demo --rerun out/demo/recording.rrd --force
 
 # The tests, then the smoke batch and the regression gate against the committed baseline. A run that fails its
 # criteria (batch exit 1) is left to the gate, which compares pass rates and every metric with the baseline and

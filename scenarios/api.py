@@ -133,6 +133,10 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
     from rigbench.scenarios.outputs import staged_dir
 
     with staged_dir(Path(out)) as stage:
+        if rerun_path is not None and rerun_path.resolve().is_relative_to(Path(out).resolve()):
+            # A recording inside the run folder is written into the staging folder and moves into place with it
+            # (written straight to `out`, it would be replaced with the folder).
+            rerun_path = stage / rerun_path.resolve().relative_to(Path(out).resolve())
         return runner.run(spec, seed=seed, out_dir=stage, rerun_path=rerun_path, parameters=dict(parameters),
                           timeout_s=timeout, scenario_file=Path(scenario_file) if scenario_file else None)
 

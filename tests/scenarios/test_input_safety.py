@@ -280,3 +280,16 @@ def test_deep_nesting_is_refused_not_a_recursion_error(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError) as info:
         load("drive/office_loop", [f"tags={deep}"])
     assert info.value.field.startswith("--set") and "nested deeper" in info.value.message
+
+
+@pytest.mark.slow
+def test_a_recording_inside_the_run_folder_survives_the_move(tmp_path: Path) -> None:
+    """What `make demo` does: --rerun inside --out, and again with --force (the demo run a second time)."""
+    out = tmp_path / "demo"
+    args = ["run", "drive/office_loop", *sum((["--set", s] for s in TINY), []), "--out", out,
+            "--rerun", out / "recording.rrd"]
+    for extra in ([], ["--force"]):
+        result = _cli(*args, *extra)
+        assert result.exit_code in (0, 1), result.output
+        assert sorted(p.name for p in out.iterdir()) == ["metrics.json", "recording.rrd"], result.output
+        assert (out / "recording.rrd").stat().st_size > 0
