@@ -69,6 +69,9 @@ def staged_dir(target: Path) -> Iterator[Path]:
     target.parent.mkdir(parents=True, exist_ok=True)
     # A fresh name per call (not per process): two runs of one process never share a staging folder.
     stage = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.partial-"))
+    umask = os.umask(0)  # mkdtemp makes the folder private (0700); the run folder gets the usual permissions
+    os.umask(umask)
+    stage.chmod(0o777 & ~umask)
     try:
         yield stage
     except BaseException:

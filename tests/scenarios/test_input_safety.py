@@ -293,3 +293,16 @@ def test_a_recording_inside_the_run_folder_survives_the_move(tmp_path: Path) -> 
         assert result.exit_code in (0, 1), result.output
         assert sorted(p.name for p in out.iterdir()) == ["metrics.json", "recording.rrd"], result.output
         assert (out / "recording.rrd").stat().st_size > 0
+
+
+def test_a_staged_run_folder_has_the_usual_permissions(tmp_path: Path) -> None:
+    from rigbench.scenarios.outputs import staged_dir
+
+    umask = os.umask(0o022)
+    try:
+        with staged_dir(tmp_path / "run") as stage:
+            (stage / "metrics.json").write_text("{}")
+    finally:
+        os.umask(umask)
+    assert (tmp_path / "run").stat().st_mode & 0o777 == 0o755
+    assert not list(tmp_path.glob(".run.*"))
