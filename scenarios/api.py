@@ -262,27 +262,37 @@ def batch(suite_or_files: str | Path | Sequence[str | Path], *, seeds: str | int
     without it they go to a temporary folder, removed once the table is read back. progress=True draws the
     progress bar on standard error. Raises BatchInputError (a RigbenchError) when the batch cannot start; failed
     or errored runs are rows of the table (`status`), never exceptions."""
-    import os
-
-    from rigbench.scenarios.batch import PlanError, run_batch
-    from rigbench.scenarios.batch.ray_engine import RayUnavailableError
-
     check_engine(engine, address=address, trusted_cluster=trusted_cluster)
     batch_plan = plan(suite_or_files, seeds=seeds, set=set, overrides=overrides)
-    workers = workers or os.cpu_count() or 1
     temporary = tempfile.mkdtemp(prefix="rigbench-batch-") if out is None else None
     out_dir = Path(out) if out is not None else Path(temporary)
     try:
-        try:
-            outcome = run_batch(batch_plan, out_dir, engine=engine, workers=workers, timeout_s=timeout,
-                                address=address, resume=resume, progress=progress, trusted_cluster=trusted_cluster)
-        except (RayUnavailableError, ConnectionError, PlanError) as exc:
-            raise BatchInputError(str(exc)) from exc
+        outcome = execute(batch_plan, out_dir, engine=engine, workers=workers, timeout=timeout, address=address,
+                          resume=resume, progress=progress, trusted_cluster=trusted_cluster)
         return BatchResult(_read_table(out_dir), _read_summary(out_dir), outcome,
                            out_dir if temporary is None else None)
     finally:
         if temporary is not None:
             shutil.rmtree(temporary, ignore_errors=True)
+
+
+def execute(batch_plan: Any, out_dir: Path, *, engine: str = "local", workers: int | None = None,
+            timeout: float | None = None, address: str | None = None, resume: bool = False,
+            trusted_cluster: bool = False, progress: bool = False, console: Any = None) -> Any:
+    """Run a plan (from `plan`) into out_dir and return the BatchOutcome; what `batch` and `rigbench batch` share.
+    `workers` defaults to the CPU count. Raises BatchInputError when the batch cannot start (Ray refused or
+    unreachable, another batch holds out_dir's lock)."""
+    import os
+
+    from rigbench.scenarios.batch import PlanError, run_batch
+    from rigbench.scenarios.batch.ray_engine import RayUnavailableError
+
+    try:
+        return run_batch(batch_plan, Path(out_dir), engine=engine, workers=workers or os.cpu_count() or 1,
+                         timeout_s=timeout, address=address, resume=resume, progress=progress, console=console,
+                         trusted_cluster=trusted_cluster)
+    except (RayUnavailableError, ConnectionError, PlanError) as exc:
+        raise BatchInputError(str(exc)) from exc
 
 
 def _read_table(out_dir: Path) -> pandas.DataFrame:

@@ -233,25 +233,21 @@ def batch_cmd(
     batch on --out, 130 Ctrl-C, 143 SIGTERM.
     """
     from rigbench.scenarios import api
-    from rigbench.scenarios.batch import PlanError, run_batch
-    from rigbench.scenarios.batch.ray_engine import RayUnavailableError
 
     try:
         api.check_engine(engine, address=address, trusted_cluster=trusted_cluster)
         plan = api.plan(targets, seeds=seeds, overrides=set_ or [])
     except ScenarioError as exc:
-        console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        _bad_input(exc)
     out = out or Path("out/batch") / (plan.suite or "adhoc")
     workers = workers or os.cpu_count() or 1
     console.print(f"batch [bold]{plan.suite or 'adhoc'}[/]: {len(plan.runs)} runs on {engine} with {workers} "
                   f"workers -> {out}", highlight=False)
-    try:
-        outcome = run_batch(plan, out, engine=engine, workers=workers, timeout_s=timeout, address=address,
-                            resume=resume, console=console, trusted_cluster=trusted_cluster)
-    except (RayUnavailableError, ConnectionError, PlanError) as exc:  # Ray refused or unreachable, --out locked  # Ray not installed, not on loopback, cluster unreachable
-        console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+    try:  # Ray refused or unreachable, --out locked by another batch: exit 2
+        outcome = api.execute(plan, out, engine=engine, workers=workers, timeout=timeout, address=address,
+                              resume=resume, console=console, trusted_cluster=trusted_cluster, progress=True)
+    except ScenarioError as exc:
+        _bad_input(exc)
     verdict = "interrupted" if outcome.interrupted else "done"
     console.print(f"{verdict}: {outcome.passed} passed, {outcome.failed} failed, {outcome.errors} errors"
                   f"{f', {outcome.skipped} resumed' if outcome.skipped else ''} of {outcome.planned} in "

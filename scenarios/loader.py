@@ -8,6 +8,7 @@ mistake at once, as one ScenarioErrors: each with the file, the line and column 
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 import xml.etree.ElementTree as ET
@@ -184,9 +185,25 @@ def _non_finite(value: Any, path: tuple[Any, ...] = (), found: list | None = Non
     return found
 
 
-def _scene_sites(scene: str) -> set[str]:
-    root = ET.parse(scene_path(scene)).getroot()
-    return {el.get("name") for el in root.iter("site") if el.get("name")}
+def _scene_sites(scene: str) -> frozenset[str]:
+    return _scene_names(scene)[0]
+
+
+def _scene_bodies(scene: str) -> frozenset[str]:
+    return _scene_names(scene)[1]
+
+
+def _scene_names(scene: str) -> tuple[frozenset[str], frozenset[str]]:
+    """(site names, body names) of a scene's MJCF: parsed once per file version, not once per check."""
+    path = scene_path(scene)
+    return _parse_scene_names(str(path), path.stat().st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=32)
+def _parse_scene_names(path: str, mtime_ns: int) -> tuple[frozenset[str], frozenset[str]]:
+    root = ET.parse(path).getroot()
+    return (frozenset(el.get("name") for el in root.iter("site") if el.get("name")),
+            frozenset(el.get("name") for el in root.iter("body") if el.get("name")))
 
 
 class _Places:
@@ -382,11 +399,6 @@ def _check_semantics(spec: ScenarioSpec, file: str, family: Family) -> None:
                                 f"scene {spec.world.scene!r} has no sites starting with {motion.waypoints!r}")
     if motion.kind != "stand" and spec.world.robot is None:
         raise ScenarioError(file, "motion.kind", "a moving scenario needs a robot")
-
-
-def _scene_bodies(scene: str) -> set[str]:
-    root = ET.parse(scene_path(scene)).getroot()
-    return {el.get("name") for el in root.iter("body") if el.get("name")}
 
 
 def _check_people(spec: ScenarioSpec, file: str) -> None:
