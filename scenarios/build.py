@@ -1,5 +1,5 @@
 """From a validated ScenarioSpec to the simulator: typed configurations, camera naming, and the one world builder
-that `rigbench run` and `rigbench snapshot` share (scene, robot, rig, cameras and the scenario's people)."""
+that `rigbench run` and `rigbench snapshot` share (scene, robot, rig, cameras, the scenario's objects and people)."""
 
 from __future__ import annotations
 
@@ -132,6 +132,10 @@ def build_world(spec: ScenarioSpec, seed: int) -> BuiltWorld:
     """The world a scenario runs in, with this seed's people: what `run` and `snapshot` both render."""
     config = world_config(spec)
     root, names = compose(config)
+    if spec.objects:
+        from rigbench.sim.objects import ObjectPlacement, add_objects
+
+        add_objects([ObjectPlacement(o.name, o.kind, o.xy[0], o.xy[1], o.yaw_deg) for o in spec.objects])(root)
     persons = people_configs(spec, seed, names.cameras)
     if persons:
         from rigbench.sim.people import attach_people

@@ -15,7 +15,11 @@ from rigbench.sim.rig import RigConfig
 
 def camera_spec(entry: CameraEntry) -> CameraSpec:
     if entry.preset == "xtion":
-        return presets.xtion(entry.name)
+        # Fields the file gives explicitly override the preset's (a QVGA mode, a slower processing rate, a camera
+        # turned to the side); the others keep the device's values.
+        given = {k: getattr(entry, k) for k in ("rate_hz", "pitch_deg", "yaw_deg", "width_px", "height_px")
+                 if k in entry.model_fields_set}
+        return presets.xtion(entry.name, **given)
     if entry.preset == "floor_camera":
         return presets.floor_camera(entry.name, preset=entry.floor_preset)
     if entry.preset == "ptz_vcc50i":

@@ -11,6 +11,7 @@ import inspect  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
 import sys  # noqa: E402
+import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 from collections.abc import Callable  # noqa: E402
 from typing import Annotated, NoReturn, Optional  # noqa: E402
@@ -20,7 +21,7 @@ from rich.console import Console  # noqa: E402
 from rich.markup import escape  # noqa: E402
 from rich.table import Table  # noqa: E402
 
-from rigbench.scenarios.errors import EXIT_BAD_INPUT, ScenarioError  # noqa: E402
+from rigbench.scenarios.errors import EXIT_BAD_INPUT, EXIT_RUN_ERROR, ScenarioError  # noqa: E402
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="rigbench: a MuJoCo testbed for multi-camera "
                   "robot perception.")
@@ -285,6 +286,28 @@ def snapshot_cmd(
     from rigbench.scenarios.snapshot import snapshot
 
     console.print(f"wrote {snapshot(spec, out)}")
+
+
+@app.command("prepare")
+def prepare_cmd(
+    scenario: Annotated[str, typer.Argument(help="scenario name or YAML file")],
+    seed: Annotated[Optional[int], typer.Option(help="the seed whose layout to resolve (default: the file's)")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a field: key.sub=value")] = None,
+    plugins: Annotated[bool, typer.Option("--plugins/--no-plugins", help=PLUGINS_HELP)] = True,
+) -> None:
+    """Run a scenario's offline stage (a view database, ...) now, instead of at the start of its first run."""
+    spec = _load_or_exit(scenario, set_, plugins=plugins)
+    from rigbench.scenarios.families import FAMILIES
+
+    family = FAMILIES.for_scorer(spec.scorer)
+    t0 = time.perf_counter()
+    try:
+        family.prepare(spec, spec.seed if seed is None else seed)
+    except Exception as exc:  # noqa: BLE001 - reported as a failed run would be, with exit code 3
+        console.print(f"[bold red]prepare failed:[/] {escape(f'{type(exc).__name__}: {exc}')}", highlight=False,
+                      soft_wrap=True)
+        raise typer.Exit(EXIT_RUN_ERROR) from None
+    console.print(f"prepared {spec.name} (family {family.name}) in {time.perf_counter() - t0:.1f} s")
 
 
 @bench_app.command("render")

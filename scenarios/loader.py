@@ -346,6 +346,7 @@ def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRe
     _check_semantics(spec, file, family)
     family.validate(spec, file, LoadOptions(allow_plugins=allow_plugins))
     _check_people(spec, file)
+    _check_objects(spec, file)
     return spec
 
 
@@ -399,6 +400,21 @@ def _check_semantics(spec: ScenarioSpec, file: str, family: Family) -> None:
                                 f"scene {spec.world.scene!r} has no sites starting with {motion.waypoints!r}")
     if motion.kind != "stand" and spec.world.robot is None:
         raise ScenarioError(file, "motion.kind", "a moving scenario needs a robot")
+
+
+def _check_objects(spec: ScenarioSpec, file: str) -> None:
+    if not spec.objects:
+        return
+    from rigbench.sim.objects import OBJECT_KINDS  # dm_control: paid only by scenarios that place objects
+
+    names: set[str] = set()
+    for i, obj in enumerate(spec.objects):
+        if obj.kind not in OBJECT_KINDS:
+            raise ScenarioError(file, f"objects[{i}].kind",
+                                f"no object kind {obj.kind!r}; kinds: {', '.join(OBJECT_KINDS)}")
+        if obj.name in names:
+            raise ScenarioError(file, f"objects[{i}].name", f"object name {obj.name!r} is used twice")
+        names.add(obj.name)
 
 
 def _check_people(spec: ScenarioSpec, file: str) -> None:

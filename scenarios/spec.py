@@ -1,7 +1,7 @@
 """The scenario file format: YAML validated with pydantic. A scenario is data.
 
-This module holds the sections every scenario has (world, rig, cameras, motion, odometry, sensors, people, criteria,
-record). A family adds its own top-level sections (camera selection: `selection`, `oracle`): `ScenarioSpec` keeps
+This module holds the sections every scenario has (world, rig, cameras, motion, odometry, sensors, people, objects,
+criteria, record). A family adds its own top-level sections (camera selection: `selection`, `oracle`): `ScenarioSpec` keeps
 them unvalidated until the loader checks them with the family's models and puts the validated sections back
 (`with_sections`), so `spec.selection` is typed after loading. Every model forbids unknown keys, and the loader
 refuses a top-level key that no section of the scenario's family claims, so a typo is an error naming the field,
@@ -87,6 +87,17 @@ class CameraEntry(_Strict):
     pos_m: tuple[Coord, Coord, Coord] = (0.0, 0.0, 0.0)
     yaw_deg: Angle = 0.0
     pitch_deg: Float = Field(0.0, ge=-90, le=90)
+
+    @model_validator(mode="after")
+    def _xtion_modes(self) -> "CameraEntry":
+        if self.preset == "xtion" and {"width_px", "height_px"} & self.model_fields_set:
+            from rigbench.sim.presets import XTION_MODES_PX
+
+            size = (self.width_px if "width_px" in self.model_fields_set else 640,
+                    self.height_px if "height_px" in self.model_fields_set else 480)
+            if size not in XTION_MODES_PX:
+                raise ValueError(f"the xtion preset renders 640 x 480 or 320 x 240, not {size[0]} x {size[1]}")
+        return self
 
 
 class MotionSpec(_Strict):
@@ -224,6 +235,15 @@ class PeopleSpec(_Strict):
     speed_jitter: Float = Field(0.0, ge=0, lt=0.5)
 
 
+class ObjectEntry(_Strict):
+    """A static object of the catalogue (sim/objects.py) standing on the floor: the scene's furniture for recognition."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_]+$", max_length=64, description="this instance's name")
+    kind: str = Field(pattern=r"^[a-z0-9_]+$", max_length=64, description="a kind of sim/objects.py (rigbench list)")
+    xy: tuple[Coord, Coord]
+    yaw_deg: Angle = 0.0
+
+
 class CriterionSpec(_Strict):
     """A bound on a metric. `success` is the target; `acceptable` (looser) is what a run must meet to pass."""
 
@@ -266,6 +286,7 @@ class ScenarioSpec(BaseModel):
     odometry: OdometrySpec = OdometrySpec()
     sensors: SensorsSpec = SensorsSpec()
     people: PeopleSpec = PeopleSpec()
+    objects: tuple[ObjectEntry, ...] = Field((), max_length=1000)
     scorer: str = Field("drive", description="the scorer, which names the family (rigbench list --scorers)")
     criteria: tuple[CriterionSpec, ...] = ()
     record: RecordSpec = RecordSpec()

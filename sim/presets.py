@@ -9,10 +9,19 @@ from rigbench.sim.cameras import CameraSpec, camera_from_hfov
 FLOOR_CAMERA_PITCH_DEG = {"near": -55.0, "far": -22.0}
 
 
-def xtion(name: str = "rgbd", *, rate_hz: float = 30.0, pitch_deg: float = -15.0) -> CameraSpec:
-    """Asus Xtion Pro Live: RGB + depth 640 x 480, 58 x 45 deg (so fovy is the datasheet's 45 deg)."""
-    return CameraSpec(name, 640, 480, 45.0, rate_hz, kind="rgb", depth=True, mount="rgbd_mount",
-                      pitch_deg=pitch_deg)
+XTION_MODES_PX = ((640, 480), (320, 240))  # the device's depth modes (VGA at 30 fps, QVGA at 30 or 60 fps)
+
+
+def xtion(name: str = "rgbd", *, rate_hz: float = 30.0, pitch_deg: float = -15.0, yaw_deg: float = 0.0,
+          width_px: int = 640, height_px: int = 480) -> CameraSpec:
+    """Asus Xtion Pro Live: RGB + depth 640 x 480 or 320 x 240, 58 x 45 deg (so fovy is the datasheet's 45 deg).
+
+    A lower `rate_hz` than the device's 30 fps stands for a node that processes every n-th frame."""
+    if (width_px, height_px) not in XTION_MODES_PX:
+        raise ValueError(f"the Xtion renders {' or '.join(f'{w} x {h}' for w, h in XTION_MODES_PX)}, "
+                         f"not {width_px} x {height_px}")
+    return CameraSpec(name, width_px, height_px, 45.0, rate_hz, kind="rgb", depth=True, mount="rgbd_mount",
+                      yaw_deg=yaw_deg, pitch_deg=pitch_deg)
 
 
 def floor_camera(name: str = "floor", *, preset: str = "near", rate_hz: float = 20.0) -> CameraSpec:

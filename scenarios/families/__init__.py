@@ -11,6 +11,7 @@ from collections.abc import Iterable, Iterator
 from rigbench.scenarios.families.base import COMMON_METRICS, DRIVER_METRICS, Family, FamilyError, MetricDef
 from rigbench.scenarios.families.camera_selection.family import FAMILY as CAMERA_SELECTION
 from rigbench.scenarios.families.drive.family import FAMILY as DRIVE
+from rigbench.scenarios.families.recognition.family import FAMILY as RECOGNITION
 
 
 class UnknownScorerError(FamilyError, KeyError):
@@ -61,7 +62,7 @@ class FamilyRegistry:
         return next(iter(found)) if len(worse) == 1 else None
 
 
-FAMILIES = FamilyRegistry([DRIVE, CAMERA_SELECTION])
+FAMILIES = FamilyRegistry([DRIVE, CAMERA_SELECTION, RECOGNITION])
 
 __all__ = ["COMMON_METRICS", "DRIVER_METRICS", "FAMILIES", "Family", "FamilyError", "FamilyRegistry", "MetricDef",
            "UnknownScorerError"]

@@ -1,0 +1,62 @@
+"""What a view database depends on, and where a built one is cached.
+
+The key (algorithms/recognition/database.py) hashes three descriptions: the sensor (the camera's model, resolution,
+field of view and mounting on the robot, and the depth noise parameters), the object set (names and geometry,
+sim/objects.py) and the pipeline (segmentation and VFH parameters, the views and their distance). A change of any of
+them makes a new key, so a stale database is rebuilt rather than used.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from pathlib import Path
+from typing import Any
+
+from rigbench.algorithms.recognition.database import DatabaseKey, content_hash
+from rigbench.scenarios.cameras import camera_spec
+from rigbench.scenarios.spec import ScenarioSpec
+
+
+def camera_entry(spec: ScenarioSpec):
+    return next(c for c in spec.cameras if c.name == spec.recognition.camera)
+
+
+def sensor_description(spec: ScenarioSpec) -> dict[str, Any]:
+    from rigbench.sim.depth import XtionParams
+
+    cam = camera_spec(camera_entry(spec))
+    return {"robot": spec.world.robot, "camera": dataclasses.asdict(cam) | {"name": None},
+            "depth_noise": dataclasses.asdict(XtionParams())}
+
+
+def pipeline_description(spec: ScenarioSpec) -> dict[str, Any]:
+    from rigbench.algorithms.recognition.pipeline import PIPELINE_VERSION, segmentation_params
+
+    db = spec.recognition.database
+    return {"pipeline_version": PIPELINE_VERSION, "segmentation": dataclasses.asdict(segmentation_params()),
+            "views": db.views, "distance_m": db.distance_m}
+
+
+def database_key(spec: ScenarioSpec) -> DatabaseKey:
+    from rigbench.scenarios.families.recognition.task import object_set
+    from rigbench.sim.objects import object_set_hash
+
+    return DatabaseKey(sensor_hash=content_hash(sensor_description(spec)),
+                       object_set_hash=object_set_hash(object_set(spec)),
+                       pipeline_hash=content_hash(pipeline_description(spec)))
+
+
+def cache_dir() -> Path:
+    """$RIGBENCH_CACHE, else $XDG_CACHE_HOME/rigbench, else ~/.cache/rigbench."""
+    if os.environ.get("RIGBENCH_CACHE"):
+        return Path(os.environ["RIGBENCH_CACHE"])
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "rigbench"
+
+
+def database_path(spec: ScenarioSpec) -> Path:
+    """The file the scenario's database is read from: the one the file names, else the cache's for its key."""
+    if spec.recognition.database.file is not None:
+        return Path(spec.recognition.database.file)
+    return cache_dir() / "recognition" / f"views-{database_key(spec).digest()}.npz"
