@@ -9,3 +9,8 @@ runs:
   - scenario: camera_switch/dynamic_forward
   - scenario: camera_switch/dynamic_forward_stop
   - scenario: camera_select/hrc_testbed
+  - scenario: recognition/orbits
+  # Ablation: eq. 2 normalised by the paper's d_max (the database's largest distance: uniform likelihoods over the K).
+  - scenario: recognition/orbits
+    set: [recognition.method.normaliser=database]
+  - scenario: recognition/room5

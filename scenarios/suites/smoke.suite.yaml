@@ -36,3 +36,16 @@ runs:
                   {name: cam_3, mount: scene, width_px: 160, height_px: 120, hfov_deg: 45, rate_hz: 30, kind: grey},
                   {name: cam_4, mount: scene, width_px: 160, height_px: 120, hfov_deg: 45, rate_hz: 30, kind: grey}]"
       - 'criteria=[{metric: segments, success: ">= 5"}, {metric: top1_agreement, success: ">= 0.4"}, {metric: top2_agreement, success: ">= 0.6"}, {metric: frames_ratio_min, success: ">= 1.0"}]'
+  # Paper 003: three objects circled (8 to 12 frames a pass) against the full twenty-object database (built once per
+  # checkout and cached), and the five-object room; criteria a broken pipeline fails (the full suite has the paper's).
+  - scenario: recognition/orbits
+    set:
+      - "recognition.orbit.kinds=[trash_can, penguin, office_chair]"
+      - recognition.orbit.min_observations=8
+      - recognition.orbit.max_observations=12
+      - recognition.orbit.spacing_m=4.0
+      - duration_s=110
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: route_completed, success: ">= 1"}, {metric: collisions, success: "<= 0"}, {metric: objects_never_tracked, success: "<= 0"}, {metric: tracks_scored, success: ">= 3"}]'
+  - scenario: recognition/room5
+    set:
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: route_completed, success: ">= 1"}, {metric: collisions, success: "<= 0"}, {metric: objects_never_tracked, success: "<= 1"}, {metric: tracks_scored, success: ">= 5"}]'

@@ -74,8 +74,10 @@ def view_pose(centre_xy: np.ndarray, bearing_rad: float, distance_m: float,
     return float(base_xy[0]), float(base_xy[1]), base_yaw
 
 
-def build_database(spec: ScenarioSpec, kinds: tuple[str, ...], key: DatabaseKey, path: Path) -> ViewDatabase:
-    """Render, segment and describe every view of every kind; save to `path` (atomically) and return it."""
+def build_database(spec: ScenarioSpec, kinds: tuple[str, ...], key: DatabaseKey, path: Path | None,
+                   seed: int = DATABASE_SEED) -> ViewDatabase:
+    """Render, segment and describe every view of every kind; save to `path` (atomically, unless None) and return
+    it. `seed` draws the sensor noise (another seed renders the same views with other noise, for tests)."""
     db_spec = spec.recognition.database
     entry = camera_entry(spec)
     cam = camera_spec(entry)
@@ -85,7 +87,7 @@ def build_database(spec: ScenarioSpec, kinds: tuple[str, ...], key: DatabaseKey,
     root, names = compose(config)
     add_objects(placements)(root)
     world = World(compile_mjcf(root), names, config)
-    suite = SensorSuite(world, SensorConfig(), scenario="recognition/database", seed=DATABASE_SEED)
+    suite = SensorSuite(world, SensorConfig(), scenario="recognition/database", seed=seed)
     bearings = equally_spaced_bearings(db_spec.views)
     histograms = np.zeros((len(kinds), len(bearings), VFH_BINS), np.float32)
     valid = np.zeros((len(kinds), len(bearings)), bool)
@@ -123,5 +125,6 @@ def build_database(spec: ScenarioSpec, kinds: tuple[str, ...], key: DatabaseKey,
     sensor = sensor_description(spec) | {"camera_entry": entry.model_dump(mode="json")}
     pipeline = pipeline_description(spec) | {"invalid_views": int((~valid).sum())}
     database = ViewDatabase(key, tuple(kinds), bearings, histograms, valid, db_spec.distance_m, sensor, pipeline)
-    database.save(path)
+    if path is not None:
+        database.save(path)
     return database

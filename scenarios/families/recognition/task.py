@@ -153,6 +153,8 @@ def validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
                             f"the database ({len(known)} objects x {rec.database.views} views = {n_states})")
     if rec.orbit.min_observations > rec.orbit.max_observations:
         raise ScenarioError(file, "recognition.orbit.min_observations", "must not exceed max_observations")
+    if rec.drive != "script" and rec.layout != "orbits":
+        raise ScenarioError(file, "recognition.drive", f"drive {rec.drive!r} circles objects: it needs layout `orbits`")
     if rec.layout == "given":
         if not spec.objects:
             raise ScenarioError(file, "objects", "layout `given` needs objects placed in the file (`objects:`)")
@@ -165,8 +167,6 @@ def validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
             raise ScenarioError(file, "objects", "layout `orbits` places the objects itself; remove `objects:`")
         if rec.drive == "script" and spec.motion.kind != "stand":
             raise ScenarioError(file, "motion", "layout `orbits` scripts its own route; leave `motion:` out")
-    if rec.drive != "script" and rec.layout != "orbits":
-        raise ScenarioError(file, "recognition.drive", f"drive {rec.drive!r} circles objects: it needs layout `orbits`")
     if rec.database.file is not None:
         path = Path(rec.database.file)
         if not path.is_file():
