@@ -2,11 +2,13 @@
 
 The odometry pose paired with a frame is the latest sample at or before the frame's time (the firmware's 50 Hz
 stream; at most one control period old). In the closed loop (`drive: active | forward`) the host also passes on the
-orbit driver's wheel commands (algorithms/recognition/active.py).
+orbit driver's wheel commands (algorithms/recognition/active.py), and at the ticks without a frame it returns the
+driver's status (DriverStatus): the scorer counts the passes and the true path on the orbits from it.
 """
 
 from __future__ import annotations
 
+from rigbench.algorithms.recognition.active import DriverStatus
 from rigbench.algorithms.recognition.database import ViewDatabase
 from rigbench.algorithms.recognition.pipeline import RecognitionOutput, RecognitionParams, RecognitionPipeline
 from rigbench.algorithms.types import Commands, Observation, Pose2D
@@ -37,14 +39,14 @@ class RecognitionHost:
 
             self.driver = orbit_driver(ctx, self.pipeline)
 
-    def step(self, obs: Observation) -> RecognitionOutput | None:
+    def step(self, obs: Observation) -> RecognitionOutput | DriverStatus | None:
         if obs.odometry is not None:
             self.pose = obs.odometry.pose
             if self.driver is not None:
                 self.driver.on_odometry(self.pose)
         frame = obs.frames.get(self.camera)
         if frame is None or self.pose is None:
-            return None
+            return self.driver.status() if self.driver is not None else None
         output = self.pipeline.step(frame, self.pose)
         if self.driver is not None:
             self.driver.on_recognition(output)

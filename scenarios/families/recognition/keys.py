@@ -23,11 +23,13 @@ def camera_entry(spec: ScenarioSpec):
 
 
 def sensor_description(spec: ScenarioSpec) -> dict[str, Any]:
-    from rigbench.sim.depth import XtionParams
+    from rigbench.sim import depth
 
     cam = camera_spec(camera_entry(spec))
+    # The noise model's version too: a faster implementation that draws another random stream makes other views.
     return {"robot": spec.world.robot, "camera": dataclasses.asdict(cam) | {"name": None},
-            "depth_noise": dataclasses.asdict(XtionParams())}
+            "depth_noise": dataclasses.asdict(depth.XtionParams()),
+            "depth_noise_version": getattr(depth, "XTION_NOISE_VERSION", 1)}
 
 
 def pipeline_description(spec: ScenarioSpec) -> dict[str, Any]:

@@ -34,6 +34,10 @@ RECOGNITION_METRICS: tuple[MetricDef, ...] = (
               "view rate of multi_odom minus mono's, over prefixes of 25 or more observations (Fig. 5: ~0.40)"),
     MetricDef("gain_odom_at_25", "lower", "1",
               "object rate of multi_odom minus multi's, over prefixes of 25 or more observations (paper: ~0.07)"),
+    MetricDef("object_accuracy_mono_near_view", "lower", "1",
+              "mono: object accuracy of views within 1/6 of the view spacing of a database bearing (7.5 deg of 45)"),
+    MetricDef("object_accuracy_mono_between_views", "lower", "1",
+              "mono: object accuracy of views at least 1/3 of the spacing away from every database bearing"),
     MetricDef("tracks_scored", "lower", "1", "tracks of an object with at least min_track_observations observations"),
     MetricDef("observations_scored", "lower", "1", "observations of the scored tracks"),
     MetricDef("objects_never_tracked", "higher", "1", "objects seen within 3 m that no scored track follows"),
@@ -48,5 +52,6 @@ RECOGNITION_METRICS: tuple[MetricDef, ...] = (
 ACTIVE_METRICS: tuple[MetricDef, ...] = (
     MetricDef("passes_completed", "lower", "1", "orbit passes the driver finished within their path budget"),
     MetricDef("orbit_path_m", "both", "m", "distance the robot truly travelled on its orbits"),
+    MetricDef("orbit_reversals", "both", "1", "times the driver turned back on an orbit (active: 0 for forward)"),
     MetricDef("collisions", "higher", "1", "control ticks with the robot touching an object"),
 )

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rigbench.algorithms.recognition.active import DriverStatus
 from rigbench.algorithms.recognition.pipeline import Decision, RecognitionOutput, ViewObservation, decide
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.atomic import write_bytes
@@ -37,6 +38,7 @@ class TrueObservation:
     observation: ViewObservation
     instance: str | None
     view: int | None
+    offset_rad: float | None = None  # from the true bearing to the nearest database view's, absolute
 
 
 class RecognitionScorer:
@@ -62,13 +64,20 @@ class RecognitionScorer:
         self.seen: set[str] = set()
         self.timing: dict[str, list[float]] = {"segmentation": [], "descriptor_knn": []}
         self.collisions = 0
+        # the closed loop (drive: active | forward): the driver's last status and the true path on its orbits
+        self._drive: DriverStatus | None = None
+        self._orbit_true_m = 0.0
+        self._last_base_xy: np.ndarray | None = None
         self._db_index = {kind: i for i, kind in enumerate(self.database.objects)}
 
     # -- per tick ----------------------------------------------------------------------------------------------------
-    def _true_view(self, instance: str, T_world_camera: np.ndarray) -> int:
+    def _true_view(self, instance: str, T_world_camera: np.ndarray) -> tuple[int, float]:
+        """The database view nearest to the camera's true bearing around the object, and how far off it is."""
         centre, yaw = self.pose[instance]
         d = T_world_camera[:2, 3] - centre
-        return self.database.nearest_view(math.atan2(d[1], d[0]) - yaw)
+        bearing = math.atan2(d[1], d[0]) - yaw
+        view = self.database.nearest_view(bearing)
+        return view, abs(math.remainder(bearing - float(self.database.bearings_rad[view]), 2 * math.pi))
 
     def _touching(self) -> bool:
         data = self.ctx.world.data
@@ -79,7 +88,21 @@ class RecognitionScorer:
                 return True
         return False
 
+    def _drive_path(self, truth: Truth, output: object) -> None:
+        """The true distance the base moves while the driver says it is on an orbit (its status comes with the
+        ticks without a frame: the phase of the last one holds at a frame's tick)."""
+        if isinstance(output, DriverStatus):
+            self._drive = output
+        if truth.base_pose is None:
+            return
+        xy = np.array([truth.base_pose.x_m, truth.base_pose.y_m])
+        if self._last_base_xy is not None and self._drive is not None and self._drive.phase == "orbit":
+            self._orbit_true_m += float(np.linalg.norm(xy - self._last_base_xy))
+        self._last_base_xy = xy
+
     def observe(self, obs: Observation, truth: Truth, output: RecognitionOutput | None) -> dict[str, float]:
+        if self.rec.drive != "script":
+            self._drive_path(truth, output)
         if obs.odometry is not None and self._touching():
             self.collisions += 1
         seg = truth.segmentation.get(self.camera)
@@ -104,8 +127,8 @@ class RecognitionScorer:
             votes = np.bincount(own[own >= 0], minlength=len(self.instances))
             best = int(np.argmax(votes)) if votes.size else -1
             instance = self.instances[best] if best >= 0 and votes[best] >= MAJORITY * own.size else None
-            view = self._true_view(instance, T_world_camera) if instance is not None else None
-            self.records.append(TrueObservation(ob, instance, view))
+            view, offset = self._true_view(instance, T_world_camera) if instance is not None else (None, None)
+            self.records.append(TrueObservation(ob, instance, view, offset))
             if instance is not None and self.kind[instance] in self._db_index:
                 series[f"recognition/true_state/track_{ob.track_id}"] = float(
                     self._db_index[self.kind[instance]] * self.database.n_view + view)
@@ -153,6 +176,10 @@ class RecognitionScorer:
             "invalid_database_views": float((~self.database.valid).sum()),
             "collisions": float(self.collisions),
         }
+        if self.rec.drive != "script":
+            metrics["passes_completed"] = float(self._drive.passes_completed if self._drive is not None else 0)
+            metrics["orbit_path_m"] = self._orbit_true_m
+            metrics["orbit_reversals"] = float(self._drive.reversals if self._drive is not None else 0)
         for key, values in (("segmentation_ms", self.timing["segmentation"]),
                             ("descriptor_ms", self.timing["descriptor_knn"])):
             if values:
@@ -192,6 +219,18 @@ class RecognitionScorer:
             metrics[f"view_accuracy_{m}"] = float(np.mean(online[m][1]))
             metrics[f"object_accuracy_{m}_track"] = float(np.mean(per_track[m][0]))
             metrics[f"view_accuracy_{m}_track"] = float(np.mean(per_track[m][1]))
+        # Single views by how far the camera was from a database bearing: the sparse database's share of the errors.
+        spacing = 2 * math.pi / self.database.n_view
+        mono_rows = [(self._kind_right(db_obj, r.instance), r.offset_rad)
+                     for _, (_, recs) in scored.items()
+                     for r, db_obj in zip(recs, decide([x.observation for x in recs], np.zeros(2), self.database,
+                                                       self.params, "mono").objects) if r.offset_rad is not None]
+        near = [ok for ok, off in mono_rows if off <= spacing / 6]
+        between = [ok for ok, off in mono_rows if off >= spacing / 3]
+        if near:
+            metrics["object_accuracy_mono_near_view"] = float(np.mean(near))
+        if between:
+            metrics["object_accuracy_mono_between_views"] = float(np.mean(between))
         far = [cell for k, cell in curve.items() if k >= GAIN_AT]
         if far:
             def pooled(key: str) -> float:

@@ -62,3 +62,23 @@ def test_database_views_rendered_again_with_other_noise_are_recognised(monkeypat
             views_right += nearest == db.state(i, j)
     n = len(kinds) * db.n_view
     assert objects_right >= 0.9 * n and views_right >= 0.75 * n, (objects_right, views_right, n)
+
+
+@pytest.mark.slow
+def test_a_recording_shows_clusters_tracks_and_the_viterbi_path(tmp_path, cache, monkeypatch) -> None:
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    monkeypatch.setenv("RIGBENCH_CACHE", str(cache))
+    spec = load("recognition/room5", ["duration_s=6", "recognition.objects=[person, fan, office_chair, box_medium, "
+                                      "penguin]"])
+    result = run(spec, out_dir=tmp_path, rerun_path=tmp_path / "rec.rrd")
+    assert result.status != "error", result.traceback
+    rerun_cli = shutil.which("rerun") or str(Path(sys.executable).with_name("rerun"))
+    printed = subprocess.run([rerun_cli, "rrd", "print", str(tmp_path / "rec.rrd")], capture_output=True, text=True,
+                             check=True).stdout
+    for entity in ("/world/recognition/clusters", "/world/recognition/tracks", "/metrics/recognition/decoded_state/",
+                   "/metrics/recognition/true_state/"):
+        assert entity in printed, entity

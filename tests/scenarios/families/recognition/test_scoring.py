@@ -59,7 +59,8 @@ def _orbit(track, instance, obj_index, centre, n=30, answer_offset=0, wrong_obje
         view = int(round(bearing / (2 * math.pi / N_VIEW))) % N_VIEW
         said_obj = (obj_index + 1) % 3 if wrong_object else obj_index
         state = said_obj * N_VIEW + (view + answer_offset) % N_VIEW
-        recs.append(TrueObservation(_observation(track, k, state, centre, bearing), instance, view))
+        offset = abs(math.remainder(bearing - view * 2 * math.pi / N_VIEW, 2 * math.pi))
+        recs.append(TrueObservation(_observation(track, k, state, centre, bearing), instance, view, offset))
     return recs
 
 
@@ -70,6 +71,7 @@ def test_an_oracle_scores_perfectly() -> None:
         assert m[f"object_accuracy_{method}"] == 1.0 and m[f"object_accuracy_{method}_track"] == 1.0
         assert m[f"view_accuracy_{method}_track"] == 1.0, method
     assert m["gain_object_at_25"] == 0.0 and m["tracks_scored"] == 2
+    assert m["object_accuracy_mono_near_view"] == 1.0 and m["object_accuracy_mono_between_views"] == 1.0
     assert m["objects_never_tracked"] == 0 and m["split_tracks"] == 0 and m["merged_tracks"] == 0
 
 
