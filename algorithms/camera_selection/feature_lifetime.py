@@ -27,13 +27,24 @@ exactly that (compare it with an oracle for the same segment). A causal policy c
 segments, so `FeatureLifetimeSelector.step` switches, at the last tick of segment k, to the best camera of
 segment k and keeps it for all of segment k+1.
 
-FLANN's randomised trees draw from OpenCV's global RNG, so results differ between two runs in one process;
-every index build here reseeds it (cv2.setRNGSeed(flann_seed)) so the same frames give the same selections.
+FLANN's randomised trees draw from OpenCV's RNG, so results differ between two runs in one process; every index
+build here reseeds it (cv2.setRNGSeed(flann_seed)) so the same frames give the same selections. That RNG is
+per thread (cv2.setRNGSeed in one thread leaves the others' alone), so seeding right before the build in the
+thread that builds keeps cameras processed in threads (`workers`) deterministic too; the threaded and sequential
+results are compared in tests/algorithms/test_feature_lifetime.py.
+
+Each frame's work is done once: its SIFT features, and one FLANN index over its descriptors, built when the frame
+arrives and searched by the template now (the frame is the train set) and by the next frame of the same camera
+(this frame is then the previous one). Building the same descriptors with the same seed gives the same trees, and
+a search leaves the index as it was, so the matches are those a fresh matcher per call found (also compared in
+that test file).
 """
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Mapping, Sequence
+from concurrent.futures import Executor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Literal
@@ -97,6 +108,14 @@ class Params:
 
 
 @dataclass(frozen=True, slots=True, eq=False)
+class Index:
+    """A FLANN index over one frame's descriptors, with the parameters it was built with."""
+
+    flann: Any  # cv2.flann_Index; searches do not change it
+    key: tuple[Any, ...]  # index_key(params) at the build: a state stepped with other params rebuilds
+
+
+@dataclass(frozen=True, slots=True, eq=False)
 class Features:
     """SIFT features of one frame with their track labels; arrays read-only."""
 
@@ -105,6 +124,8 @@ class Features:
     labels: npt.NDArray[np.int64]  # (N,) track label
     ages_frames: npt.NDArray[np.int64]  # (N,) frames followed so far; 0 = new in this frame
     speeds_px: npt.NDArray[np.float32]  # (N,) displacement to the match in the previous frame; NaN if new
+    # FLANN index over `descriptors` (None with fewer than two): the next frame of the camera matches against it
+    index: Index | None = field(default=None, repr=False)
 
     def stable(self, params: Params) -> npt.NDArray[np.bool_]:
         """(N,) lifetime > min_lifetime_frames and speed > min_speed_px (NaN speeds compare False)."""
@@ -152,39 +173,107 @@ def detect(grey: npt.NDArray[np.uint8], sift: cv2.SIFT) -> tuple[npt.NDArray[np.
     keypoints, descriptors = sift.detectAndCompute(grey, None)
     if not keypoints or descriptors is None:
         return np.empty((0, 2), np.float32), np.empty((0, 128), np.float32)
-    return cv2.KeyPoint_convert(keypoints).reshape(-1, 2).astype(np.float32), descriptors.astype(np.float32)
+    # both come out float32 already: copy=False spares a copy of every frame's descriptors
+    return (cv2.KeyPoint_convert(keypoints).reshape(-1, 2).astype(np.float32, copy=False),
+            descriptors.astype(np.float32, copy=False))
 
 
-def ratio_matches(
-    query: npt.NDArray[np.float32], train: npt.NDArray[np.float32], params: Params
-) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
-    """FLANN 2-NN of each query in `train` + ratio test, at most one query per train feature (the closest).
+def index_key(params: Params) -> tuple[Any, ...]:
+    """What a FLANN index depends on besides the descriptors."""
+    return params.flann_index, params.flann_trees, params.flann_seed
 
-    Returns (query indices, train indices) of the kept matches.
-    """
-    empty = (np.empty(0, np.intp), np.empty(0, np.intp))
-    if len(query) == 0 or len(train) < 2:  # the ratio test needs two neighbours
-        return empty
+
+def build_index(train: npt.NDArray[np.float32], params: Params) -> Index | None:
+    """A FLANN index over `train`, built once per frame; None with fewer than two descriptors (no ratio test)."""
+    if len(train) < 2:
+        return None
     if params.flann_index == "kdtree":
         index = {"algorithm": _FLANN_KDTREE, "trees": params.flann_trees}
     else:
         index = {"algorithm": _FLANN_KMEANS, "branching": 32, "iterations": 11}  # FLANN defaults
-    cv2.setRNGSeed(params.flann_seed)  # FLANN's random trees and centres draw from this RNG
-    matcher = cv2.FlannBasedMatcher(index, {"checks": params.flann_checks})
-    best: dict[int, tuple[float, int]] = {}  # train index -> (distance, query index)
-    for pair in matcher.knnMatch(query, train, k=2):
-        if len(pair) < 2:
-            continue
-        first, second = pair
-        if first.distance < params.ratio * second.distance:
-            kept = best.get(first.trainIdx)
-            if kept is None or first.distance < kept[0]:
-                best[first.trainIdx] = (first.distance, first.queryIdx)
-    if not best:
+    cv2.setRNGSeed(params.flann_seed)  # FLANN's random trees and centres draw from this (per-thread) RNG
+    return Index(cv2.flann_Index(train, index), index_key(params))
+
+
+def _usable(index: Index | None, train: npt.NDArray[np.float32], params: Params) -> Index | None:
+    """`index` when it was built with these params, else a fresh one over `train`."""
+    if index is not None and index.key == index_key(params):
+        return index
+    return build_index(train, params)
+
+
+def ratio_matches(
+    query: npt.NDArray[np.float32], train: npt.NDArray[np.float32], params: Params, index: Index | None = None
+) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """FLANN 2-NN of each query in `train` + ratio test, at most one query per train feature (the closest).
+
+    `index`, if given, must be build_index(train, params) (or the same built earlier: it is reused, not rebuilt).
+    Returns (query indices, train indices) of the kept matches, train features in the order of their first
+    ratio-test match over the queries (the order RANSAC sees them in).
+    """
+    empty = (np.empty(0, np.intp), np.empty(0, np.intp))
+    if len(query) == 0 or len(train) < 2:  # the ratio test needs two neighbours
         return empty
-    train_idx = np.fromiter(best.keys(), np.intp, len(best))
-    query_idx = np.fromiter((q for _, q in best.values()), np.intp, len(best))
-    return query_idx, train_idx
+    index = _usable(index, train, params)
+    assert index is not None
+    neighbours, squared = index.flann.knnSearch(query, 2, params={"checks": params.flann_checks})
+    # cv2.FlannBasedMatcher's DMatch distance is the float32 sqrt of FLANN's squared L2: the same values here,
+    # so the ratio test and the closest-query choice below decide as that matcher's matches did
+    distances = np.sqrt(squared)
+    first, second = distances[:, 0], distances[:, 1]
+    # a neighbour FLANN did not find is -1; the matcher drops it, leaving a pair too short for the ratio test
+    found = (neighbours[:, 0] >= 0) & (neighbours[:, 1] >= 0)
+    # in float64, as Python compared the matcher's distances: ratio * second rounded to float32 could flip a match
+    query_idx = np.flatnonzero(found & (first.astype(np.float64) < params.ratio * second.astype(np.float64)))
+    if len(query_idx) == 0:
+        return empty
+    train_idx = neighbours[query_idx, 0].astype(np.intp)
+    # Per train feature keep the closest query, the lowest query index among equal distances (a strict `<`
+    # over the queries in order), so tracks never fork: sort by train feature, distance, query index.
+    order = np.lexsort((query_idx, first[query_idx], train_idx))
+    sorted_train = train_idx[order]
+    starts = np.flatnonzero(np.r_[True, sorted_train[1:] != sorted_train[:-1]])
+    best_query = query_idx[order][starts]
+    # order the kept pairs by each train feature's first matching query
+    first_query = np.minimum.reduceat(query_idx[order], starts)
+    by_first = np.argsort(first_query, kind="stable")
+    return best_query[by_first], sorted_train[starts][by_first]
+
+
+def match_previous(
+    prev: Features | None, descriptors: npt.NDArray[np.float32], params: Params
+) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """(this frame's, previous frame's) indices of the matched features; searches the previous frame's index."""
+    if prev is None:
+        return np.empty(0, np.intp), np.empty(0, np.intp)
+    return ratio_matches(descriptors, prev.descriptors, params, prev.index)
+
+
+def label_features(
+    prev: Features | None,
+    keypoints_px: npt.NDArray[np.float32],
+    descriptors: npt.NDArray[np.float32],
+    matches: tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]],
+    next_label: int,
+    index: Index | None = None,
+) -> tuple[Features, int]:
+    """Labels, ages and speeds from the matches to the previous frame; returns the next free label."""
+    n = len(keypoints_px)
+    labels = np.full(n, -1, np.int64)
+    ages = np.zeros(n, np.int64)
+    speeds = np.full(n, np.nan, np.float32)
+    cur_idx, prev_idx = matches
+    if prev is not None:
+        labels[cur_idx] = prev.labels[prev_idx]
+        ages[cur_idx] = prev.ages_frames[prev_idx] + 1
+        speeds[cur_idx] = np.linalg.norm(keypoints_px[cur_idx] - prev.keypoints_px[prev_idx], axis=1)
+    new = labels < 0
+    n_new = int(np.count_nonzero(new))
+    labels[new] = np.arange(next_label, next_label + n_new)
+    features = Features(
+        read_only(keypoints_px), read_only(descriptors), read_only(labels), read_only(ages), read_only(speeds), index
+    )
+    return features, next_label + n_new
 
 
 def propagate_labels(
@@ -194,22 +283,12 @@ def propagate_labels(
     next_label: int,
     params: Params,
 ) -> tuple[Features, int]:
-    """Labels, ages and speeds of this frame's features from the previous frame's; returns the next free label."""
-    n = len(keypoints_px)
-    labels = np.full(n, -1, np.int64)
-    ages = np.zeros(n, np.int64)
-    speeds = np.full(n, np.nan, np.float32)
-    if prev is not None:
-        cur_idx, prev_idx = ratio_matches(descriptors, prev.descriptors, params)
-        labels[cur_idx] = prev.labels[prev_idx]
-        ages[cur_idx] = prev.ages_frames[prev_idx] + 1
-        speeds[cur_idx] = np.linalg.norm(keypoints_px[cur_idx] - prev.keypoints_px[prev_idx], axis=1)
-    new = labels < 0
-    labels[new] = np.arange(next_label, next_label + int(new.sum()))
-    features = Features(
-        read_only(keypoints_px), read_only(descriptors), read_only(labels), read_only(ages), read_only(speeds)
-    )
-    return features, next_label + int(new.sum())
+    """Labels, ages and speeds of this frame's features from the previous frame's; returns the next free label.
+
+    The returned Features carry this frame's FLANN index, so the next call reuses it instead of rebuilding it.
+    """
+    matches = match_previous(prev, descriptors, params)
+    return label_features(prev, keypoints_px, descriptors, matches, next_label, build_index(descriptors, params))
 
 
 def make_template(image: npt.NDArray[np.uint8], sift: cv2.SIFT) -> Template:
@@ -219,14 +298,19 @@ def make_template(image: npt.NDArray[np.uint8], sift: cv2.SIFT) -> Template:
 
 
 def identification_count(
-    keypoints_px: npt.NDArray[np.float32], descriptors: npt.NDArray[np.float32], template: Template, params: Params
+    keypoints_px: npt.NDArray[np.float32],
+    descriptors: npt.NDArray[np.float32],
+    template: Template,
+    params: Params,
+    index: Index | None = None,
 ) -> int:
     """Template features found in this frame (ratio test), or RANSAC homography inliers when params.ransac.
 
     The template is the query and the frame the train set, as in OpenCV's object-in-scene recipe: the search
     runs once per template feature (a few hundred) rather than once per frame feature (often thousands).
+    `index` is the frame's build_index(descriptors, params), when it has one already.
     """
-    template_idx, frame_idx = ratio_matches(template.descriptors, descriptors, params)
+    template_idx, frame_idx = ratio_matches(template.descriptors, descriptors, params, index)
     if not params.ransac:
         return len(frame_idx)
     if len(frame_idx) < 4:  # a homography needs four correspondences: nothing consistent to count
@@ -279,13 +363,57 @@ def init(params: Params, cameras: Sequence[str], main_camera: str, rate_hz: floa
     )
 
 
+@dataclass(frozen=True, slots=True, eq=False)
+class _Measured:
+    """One camera's frame measured, before labelling: what can run in a camera's own thread."""
+
+    keypoints_px: npt.NDArray[np.float32]
+    descriptors: npt.NDArray[np.float32]
+    index: Index | None
+    matches: tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]  # (this frame, previous frame) indices
+    n_ident: int  # identification count
+
+
+def measure_camera(
+    prev: Features | None, grey: npt.NDArray[np.uint8], template: Template | None, params: Params, sift: cv2.SIFT
+) -> _Measured:
+    """SIFT, this frame's FLANN index, its matches to the previous frame and its template count."""
+    keypoints_px, descriptors = detect(grey, sift)
+    # built in this thread, right after seeding this thread's RNG: the same trees whichever thread runs it
+    index = build_index(descriptors, params)
+    matches = match_previous(prev, descriptors, params)
+    n_ident = 0 if template is None else identification_count(keypoints_px, descriptors, template, params, index)
+    return _Measured(keypoints_px, descriptors, index, matches, n_ident)
+
+
 def step(
-    state: State, frames: Mapping[str, Frame], params: Params, sift: cv2.SIFT | None = None
+    state: State,
+    frames: Mapping[str, Frame],
+    params: Params,
+    sift: cv2.SIFT | Mapping[str, cv2.SIFT] | None = None,
+    executor: Executor | None = None,
 ) -> tuple[State, Selection]:
-    """One tick: track features per camera, add to the segment's sums, and close the segment at its last tick."""
+    """One tick: track features per camera, add to the segment's sums, and close the segment at its last tick.
+
+    `sift` (one for all cameras, or one per camera) and `executor` (runs the cameras concurrently; OpenCV
+    releases the GIL in SIFT and FLANN) only change the speed, never the result: labels are handed out
+    afterwards, in camera order.
+    """
     check_cameras(frames, state.cameras)
-    if sift is None:
-        sift = make_sift(params)
+    if sift is None or (executor is not None and not isinstance(sift, Mapping)):
+        # one SIFT per camera when they run concurrently: Feature2D objects are not documented as thread-safe
+        sifts: Mapping[str, cv2.SIFT] = {name: make_sift(params) for name in state.cameras}
+    elif isinstance(sift, Mapping):
+        sifts = sift
+    else:
+        sifts = {name: sift for name in state.cameras}
+    present = [name for name in state.cameras if frames.get(name) is not None]
+
+    def measure(name: str) -> _Measured:
+        return measure_camera(state.features[name], grey_of(frames[name]), state.template, params, sifts[name])
+
+    measured = dict(zip(present, executor.map(measure, present) if executor else map(measure, present),
+                        strict=True))
     seg = state.segment
     features: dict[str, Features | None] = {}
     tracking = dict(seg.tracking)
@@ -294,17 +422,16 @@ def step(
     next_label = state.next_label
     debug_cams: dict[str, dict[str, Any]] = {}
     for name in state.cameras:
-        frame = frames.get(name)
-        if frame is None:  # no frame this tick: the track chain breaks, features restart at age 0
+        m = measured.get(name)
+        if m is None:  # no frame this tick: the track chain breaks, features restart at age 0
             features[name] = None
             continue
-        keypoints_px, descriptors = detect(grey_of(frame), sift)
-        feats, next_label = propagate_labels(state.features[name], keypoints_px, descriptors, next_label, params)
+        feats, next_label = label_features(state.features[name], m.keypoints_px, m.descriptors, m.matches,
+                                           next_label, m.index)
         features[name] = feats
         stable = read_only(feats.stable(params))
-        n_track = int(stable.sum())
-        n_ident = 0 if state.template is None else identification_count(
-            keypoints_px, descriptors, state.template, params)
+        n_track = int(np.count_nonzero(stable))
+        n_ident = m.n_ident
         tracking[name] += n_track
         identification[name] += n_ident
         seen[name] += 1
@@ -355,10 +482,14 @@ class FeatureLifetimeSelector:
     """Paper 001's method as a SelectionPolicy: `FeatureLifetimeSelector(**params)` with `Params` field names.
 
     `template_path` (a grey-readable image file) may stand in for `template`, for scenario files.
+    `workers` > 1 processes the cameras in that many threads (the same selections, less latency on a multi-core
+    machine; leave it at 1 when runs already fill the cores through a process pool).
     `segments` lists the SegmentSelection of every segment finished since reset().
     """
 
-    def __init__(self, template_path: str | None = None, **params: Any) -> None:
+    def __init__(self, template_path: str | None = None, workers: int = 1, **params: Any) -> None:
+        if workers < 1:
+            raise ValueError(f"workers must be at least 1, got {workers}")
         if template_path is not None:
             if params.get("template") is not None:
                 raise ValueError("give either template or template_path, not both")
@@ -367,7 +498,10 @@ class FeatureLifetimeSelector:
                 raise ValueError(f"cannot read template image {template_path!r}")
             params["template"] = image
         self.params = Params(**params)
-        self._sift = make_sift(self.params)
+        self._sifts: dict[str, cv2.SIFT] = {}
+        self._executor = ThreadPoolExecutor(workers, thread_name_prefix="feature_lifetime") if workers > 1 else None
+        if self._executor is not None:
+            weakref.finalize(self, self._executor.shutdown, wait=False)
         self._state: State | None = None
         self._segments: list[SegmentSelection] = []
 
@@ -383,10 +517,12 @@ class FeatureLifetimeSelector:
 
     def reset(self, cameras: Sequence[str], main_camera: str, rate_hz: float) -> None:
         self._state = init(self.params, cameras, main_camera, rate_hz)
+        # one SIFT per camera, so cameras in threads never share one
+        self._sifts = {name: make_sift(self.params) for name in self._state.cameras}
         self._segments = []
 
     def step(self, frames: Mapping[str, Frame]) -> Selection:
-        self._state, selection = step(self.state, frames, self.params, self._sift)
+        self._state, selection = step(self.state, frames, self.params, self._sifts, self._executor)
         if selection.segment is not None:
             self._segments.append(selection.segment)
         return selection

@@ -214,26 +214,46 @@ def mode_bin(hist: npt.NDArray[np.int64]) -> int:
     return int(np.argmax(hist))
 
 
-def is_blocked(queue: Sequence[int], queue_len: int, params: Params) -> bool:
-    """Sect. 4.1: the queue is full and every value is in the first bin."""
-    return len(queue) >= queue_len and bool(np.all(bin_indices(queue, params) == 0))
+def is_blocked(queue: Sequence[int], queue_len: int, params: Params, hist: npt.NDArray[np.int64] | None = None) -> bool:
+    """Sect. 4.1: the queue is full and every value is in the first bin (`hist`: the queue's histogram, if known)."""
+    if len(queue) < queue_len:
+        return False
+    if hist is None:
+        hist = histogram(queue, params)
+    return int(hist[0]) == len(queue)  # every count in the first bin
 
 
-def rank_key(queue: Sequence[int], params: Params) -> tuple[int, int, float]:
+def queue_mean(queue: Sequence[int]) -> float:
+    """Mean of the queued counts, 0 for an empty queue: the value np.mean gives (both sum exactly, as counts sum
+    far below 2**53, and round once in the division), without converting the tuple to an array."""
+    return sum(queue) / len(queue) if queue else 0.0
+
+
+def rank_key(queue: Sequence[int], params: Params, hist: npt.NDArray[np.int64] | None = None) -> tuple[int, int, float]:
     """Sort key of a candidate view, larger is better: (mode bin, count in the mode bin, queue mean)."""
-    hist = histogram(queue, params)
+    if hist is None:
+        hist = histogram(queue, params)
     mode = mode_bin(hist)
-    return mode, int(hist[mode]), float(np.mean(queue)) if len(queue) else 0.0
+    return mode, int(hist[mode]), queue_mean(queue)
 
 
-def best_other_camera(state: State, params: Params) -> str | None:
-    """Sect. 4.2: the camera other than the main one whose histogram has the highest mode (ties as documented)."""
+def best_other_camera(
+    state: State, params: Params, hists: Mapping[str, npt.NDArray[np.int64]] | None = None
+) -> str | None:
+    """Sect. 4.2: the camera other than the main one whose histogram has the highest mode (ties as documented).
+
+    `hists` (camera -> histogram of its queue), when the caller has them, spares computing them again.
+    """
     others = [name for name in state.cameras if name != state.main_camera]
     if not others:
         return None
     order = {name: i for i, name in enumerate(state.cameras)}
+
+    def key(name: str) -> tuple[tuple[int, int, float], int]:
+        return rank_key(state.per_camera[name].queue, params, None if hists is None else hists[name]), -order[name]
+
     # max() keeps the first of equal keys, and `others` is in rig order: camera order is the last tie-break.
-    return max(others, key=lambda name: (rank_key(state.per_camera[name].queue, params), -order[name]))
+    return max(others, key=key)
 
 
 def init(params: Params, cameras: Sequence[str], main_camera: str, rate_hz: float) -> State:
@@ -290,16 +310,18 @@ def step(
     # frame j of each measured pair: its stamp is the one the camera held before this tick
     count_stamps = {name: state.per_camera[name].prev_stamp_s for name in measured}
 
+    # one histogram per camera and tick, shared by the blocking test, the ranking and the debug output
+    hists = {name: read_only(histogram(cs.queue, params)) for name, cs in per_camera.items()}
     interim = State(state.cameras, state.main_camera, state.queue_len, per_camera, state.tick + 1)
-    blocked = is_blocked(per_camera[state.main_camera].queue, state.queue_len, params)
+    blocked = is_blocked(per_camera[state.main_camera].queue, state.queue_len, params, hists[state.main_camera])
     main_camera = state.main_camera
     if blocked:
-        candidate = best_other_camera(interim, params)
-        if candidate is not None and not is_blocked(per_camera[candidate].queue, state.queue_len, params):
+        candidate = best_other_camera(interim, params, hists)
+        if candidate is not None and not is_blocked(per_camera[candidate].queue, state.queue_len, params,
+                                                    hists[candidate]):
             main_camera = candidate
     new_state = State(state.cameras, main_camera, state.queue_len, MappingProxyType(per_camera), state.tick + 1)
 
-    hists = {name: read_only(histogram(cs.queue, params)) for name, cs in per_camera.items()}
     debug: dict[str, Any] = {
         "tick": state.tick,
         "queue_len": state.queue_len,
@@ -313,7 +335,7 @@ def step(
         "moving_px": {name: read_only(f.keypoints_px[~f.static]) for name, f in measured.items()},
         "switched_from": state.main_camera if main_camera != state.main_camera else None,
     }
-    scores = {name: float(np.mean(cs.queue)) if cs.queue else 0.0 for name, cs in per_camera.items()}
+    scores = {name: queue_mean(cs.queue) for name, cs in per_camera.items()}
     selection = Selection(
         stamp_s=stamp_of(frames, state.main_camera),
         main_camera=main_camera,

@@ -14,3 +14,7 @@ runs:
   - scenario: recognition/orbits
     set: [recognition.method.normaliser=database]
   - scenario: recognition/room5
+  - scenario: recognition/active
+  # The same budget and route, always forward: what the active choice of direction is compared with.
+  - scenario: recognition/active
+    set: [recognition.drive=forward]

@@ -49,3 +49,12 @@ runs:
   - scenario: recognition/room5
     set:
       - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: route_completed, success: ">= 1"}, {metric: collisions, success: "<= 0"}, {metric: objects_never_tracked, success: "<= 1"}, {metric: tracks_scored, success: ">= 5"}]'
+  # The closed loop: the robot drives two orbits itself on odometry and picks each orbit's direction.
+  - scenario: recognition/active
+    set:
+      - "recognition.orbit.kinds=[penguin, bin_bag]"
+      - recognition.orbit.min_observations=8
+      - recognition.orbit.max_observations=12
+      - recognition.orbit.spacing_m=4.0
+      - duration_s=110
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: collisions, success: "<= 0"}, {metric: passes_completed, success: ">= 2"}, {metric: tracks_scored, success: ">= 2"}]'

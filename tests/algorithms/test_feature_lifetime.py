@@ -176,3 +176,152 @@ def test_kmeans_tree_as_in_the_paper_gives_the_same_tracks():
     assert features[-1].ages_frames.max() == 2 and np.mean(features[-1].ages_frames == 2) > 0.6
     speeds = features[-1].speeds_px[features[-1].ages_frames > 0]
     assert abs(np.median(speeds) - np.hypot(dx, dy)) < 0.5
+
+
+# --- Speed work must not change a result: each frame's FLANN index built once, the ratio test in numpy, cameras
+# in threads. The references are the matcher the method used before (a fresh cv2.FlannBasedMatcher per call and a
+# loop over its pairs) and the selections that code made on the benchmark's streams.
+
+
+def _fresh_matcher_matches(query: np.ndarray, train: np.ndarray, params: fl.Params) -> tuple[np.ndarray, np.ndarray]:
+    """The ratio test as it was first written: one new matcher per call, its DMatch pairs in a Python loop."""
+    empty = (np.empty(0, np.intp), np.empty(0, np.intp))
+    if len(query) == 0 or len(train) < 2:
+        return empty
+    if params.flann_index == "kdtree":
+        index = {"algorithm": 1, "trees": params.flann_trees}
+    else:
+        index = {"algorithm": 2, "branching": 32, "iterations": 11}
+    cv2.setRNGSeed(params.flann_seed)
+    matcher = cv2.FlannBasedMatcher(index, {"checks": params.flann_checks})
+    best: dict[int, tuple[float, int]] = {}
+    for pair in matcher.knnMatch(query, train, k=2):
+        if len(pair) < 2:
+            continue
+        first, second = pair
+        if first.distance < params.ratio * second.distance:
+            kept = best.get(first.trainIdx)
+            if kept is None or first.distance < kept[0]:
+                best[first.trainIdx] = (first.distance, first.queryIdx)
+    if not best:
+        return empty
+    return (np.fromiter((q for _, q in best.values()), np.intp, len(best)),
+            np.fromiter(best.keys(), np.intp, len(best)))
+
+
+def test_ratio_matches_equal_a_fresh_matcher_per_call_in_the_same_order():
+    dx, dy = SHIFT_XY_PX
+    canvas = texture(np.random.default_rng(8), H + 2 * dy, W + 2 * dx)
+    sift = fl.make_sift(fl.Params())
+    train, *queries = (fl.detect(view(canvas, k * dx, k * dy), sift)[1] for k in range(3))
+    queries.append(fl.detect(np.ascontiguousarray(view(canvas, 0)[40:200, 60:260]), sift)[1])  # a template
+    queries.append(np.concatenate([queries[0][:300], queries[0][:300]]))  # equal distances: the first query wins
+    for flann_index in ("kdtree", "kmeans"):
+        params = fl.Params(flann_index=flann_index)
+        index = fl.build_index(train, params)  # built once, searched by every query below
+        for query in queries:
+            expected = _fresh_matcher_matches(query, train, params)
+            assert len(expected[0]) > 100
+            # the order matters too: RANSAC sees the correspondences in it
+            for got in (fl.ratio_matches(query, train, params, index), fl.ratio_matches(query, train, params)):
+                np.testing.assert_array_equal(got[0], expected[0])
+                np.testing.assert_array_equal(got[1], expected[1])
+    # an index built with other parameters is not taken for this one
+    kmeans = fl.Params(flann_index="kmeans")
+    got = fl.ratio_matches(queries[0], train, kmeans, fl.build_index(train, fl.Params()))
+    np.testing.assert_array_equal(got[1], _fresh_matcher_matches(queries[0], train, kmeans)[1])
+
+
+# The first 6 ticks of bench.synthetic_streams(8, seed=0) (front still, back 0.5, left 3, right 6 px/frame) with
+# the benchmark's template, 3-tick segments: per tick the main camera, the (front, back, left, right) tracking
+# counts and identification counts, as the code with a fresh matcher per call computed them (OpenCV 5.1.0).
+# SIFT's floating point may differ in another OpenCV build, so other versions skip this comparison.
+RECORDED_BENCH_TICKS = [
+    ("front", (0, 0, 0, 0), (344, 0, 0, 0)),
+    ("front", (0, 0, 0, 0), (308, 0, 0, 1)),
+    ("front", (0, 0, 0, 0), (311, 0, 0, 1)),
+    ("front", (0, 0, 1093, 1106), (307, 0, 0, 1)),
+    ("front", (0, 0, 1123, 1113), (303, 0, 0, 0)),
+    ("left", (0, 0, 1116, 1097), (307, 0, 0, 0)),
+]
+RECORDED_SEGMENT_RANKINGS = {  # tick -> (tracking, identification) ranking of the segment closed there
+    2: (("front", "back", "left", "right"), ("front", "right", "back", "left")),
+    5: (("left", "right", "front", "back"), ("front", "right", "back", "left")),
+}
+# The same streams, cameras front and right only, kmeans tree, RANSAC inliers, 4 ticks: per camera the tracking
+# and identification counts (a camera's counts do not depend on the other cameras).
+RECORDED_KMEANS_RANSAC = {"front": ((0, 0, 0, 0), (347, 311, 311, 307)), "right": ((0, 0, 0, 1105), (0, 0, 0, 0))}
+
+
+@pytest.fixture(scope="module")
+def bench_ticks() -> list:
+    from rigbench.scenarios.families.camera_selection.bench import synthetic_streams
+
+    return synthetic_streams(8, seed=0)
+
+
+def _counts(selections: list, cameras: tuple[str, ...], key: str) -> dict[str, tuple[int, ...]]:
+    return {c: tuple(s.debug["cameras"][c][key] for s in selections) for c in cameras}
+
+
+@pytest.mark.skipif(cv2.__version__ != "5.1.0", reason="counts recorded with OpenCV 5.1.0")
+def test_the_benchmark_streams_give_the_recorded_selections(bench_ticks):
+    from rigbench.scenarios.families.camera_selection.bench import RATE_HZ
+
+    cameras = ("front", "back", "left", "right")
+    template = np.ascontiguousarray(bench_ticks[0]["front"].image[60:180, 80:240])
+    policy = fl.FeatureLifetimeSelector(template=template, segment_s=1 / 6, workers=4)  # cameras in threads
+    policy.reset(cameras, "front", RATE_HZ)
+    selections = [policy.step(frames) for frames in bench_ticks[: len(RECORDED_BENCH_TICKS)]]
+    got = [(s.main_camera, tuple(s.debug["cameras"][c]["tracking_count"] for c in cameras),
+            tuple(s.debug["cameras"][c]["identification_count"] for c in cameras)) for s in selections]
+    assert got == RECORDED_BENCH_TICKS
+    assert {k: (s.segment.tracking_ranking, s.segment.identification_ranking)
+            for k, s in enumerate(selections) if s.segment is not None} == RECORDED_SEGMENT_RANKINGS
+
+    two = ("front", "right")
+    policy = fl.FeatureLifetimeSelector(template=template, segment_s=1 / 6, flann_index="kmeans", ransac=True,
+                                        mode="identification")
+    policy.reset(two, "front", RATE_HZ)
+    selections = [policy.step({c: frames[c] for c in two}) for frames in bench_ticks[:4]]
+    tracking, identification = _counts(selections, two, "tracking_count"), _counts(selections, two,
+                                                                                    "identification_count")
+    assert {c: (tracking[c], identification[c]) for c in two} == RECORDED_KMEANS_RANSAC
+
+
+def test_cameras_in_threads_give_exactly_the_sequential_result():
+    rate_hz, dx, n_ticks = 5.0, 4, 7
+    rng = np.random.default_rng(9)
+    canvases = [texture(rng, H, W + 2 * dx * n_ticks, 4.0) for _ in range(3)]  # cam_i moves i * dx px per tick
+    template = canvases[2][40:200, 20:180].copy()
+    cameras = ("cam_1", "cam_2", "cam_3")
+    ticks = []
+    for k in range(n_ticks):
+        frames = {c: frame(c, k, view(canvas, dx * k * i), rate_hz) for i, (c, canvas) in
+                  enumerate(zip(cameras, canvases, strict=True))}
+        if k == 3:
+            del frames["cam_2"]  # a camera missing from a tick restarts its tracks
+        ticks.append(frames)
+    runs = []
+    for workers in (1, 3):
+        policy = fl.FeatureLifetimeSelector(segment_s=0.6, template=template, ransac=True, workers=workers)
+        policy.reset(cameras, "cam_1", rate_hz)
+        runs.append([policy.step(frames) for frames in ticks])
+    for sequential, threaded in zip(*runs, strict=True):
+        assert threaded.main_camera == sequential.main_camera
+        assert threaded.scores == sequential.scores
+        assert (threaded.segment is None) == (sequential.segment is None)
+        if sequential.segment is not None:
+            assert threaded.segment.tracking_ranking == sequential.segment.tracking_ranking
+            assert threaded.segment.identification_scores == sequential.segment.identification_scores
+        assert threaded.debug.keys() == sequential.debug.keys()
+        assert threaded.debug["cameras"].keys() == sequential.debug["cameras"].keys()
+        for c, seq in sequential.debug["cameras"].items():
+            thr = threaded.debug["cameras"][c]
+            assert (thr["tracking_count"], thr["identification_count"]) == (seq["tracking_count"],
+                                                                            seq["identification_count"])
+            for name in ("keypoints_px", "descriptors", "labels", "ages_frames", "speeds_px"):
+                np.testing.assert_array_equal(getattr(thr["features"], name), getattr(seq["features"], name))
+    assert sum(s.debug["cameras"]["cam_3"]["tracking_count"] for s in runs[0]) > 100  # tracks were followed
+    closed = [s.segment for s in runs[0] if s.segment is not None]
+    assert len(closed) == 2 and closed[-1].identification_ranking[0] == "cam_3"

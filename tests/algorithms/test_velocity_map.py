@@ -218,3 +218,46 @@ def test_motion_beyond_the_lk_range_is_still_not_static():
     features = vm.static_features(view(canvas, 0), view(canvas, 40), params)
     assert features.count <= 0.05 * len(features.keypoints_px)
     assert vm.bin_indices([features.count], params)[0] == 0  # the view still reads as blocked
+
+
+# The first 8 ticks of bench.synthetic_streams(16, seed=0) (scenarios/families/camera_selection/bench.py: front
+# still, back 0.5, left 3, right 6 px/frame), main camera left, window_s 0.25 (NF = 4): per tick the main camera,
+# `blocked` and the (front, back, left, right) counts queued, as the velocity map computed them before its
+# bookkeeping was trimmed (OpenCV 5.1.0; ORB and LK may round differently in another build, which skips this).
+RECORDED_BENCH_TICKS = [
+    ("left", False, (None, None, None, None)),
+    ("left", False, (474, 470, 0, 0)),
+    ("left", False, (474, 466, 0, 0)),
+    ("left", False, (474, 471, 0, 0)),
+    ("front", True, (474, 466, 0, 0)),  # left is blocked; front wins over back on the queue mean
+    ("front", False, (474, 470, 0, 0)),
+    ("front", False, (474, 471, 0, 0)),
+    ("front", False, (474, 472, 0, 0)),
+]
+
+
+def _debug_equal(a, b) -> bool:
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_debug_equal(a[k], b[k]) for k in a)
+    if isinstance(a, np.ndarray):
+        return a.dtype == b.dtype and np.array_equal(a, b)
+    return a == b
+
+
+@pytest.mark.skipif(cv2.__version__ != "5.1.0", reason="counts recorded with OpenCV 5.1.0")
+def test_the_benchmark_streams_give_the_recorded_selections_with_and_without_threads():
+    from rigbench.scenarios.families.camera_selection.bench import RATE_HZ, synthetic_streams
+
+    ticks = synthetic_streams(16, seed=0)[: len(RECORDED_BENCH_TICKS)]
+    runs = []
+    for workers in (1, 2):
+        policy = vm.VelocityMapSelector(window_s=0.25, workers=workers)
+        policy.reset(CAMERAS, "left", RATE_HZ)
+        runs.append([policy.step(frames) for frames in ticks])
+    got = [(s.main_camera, s.blocked, tuple(s.debug["queues"][c][-1] if s.debug["queues"][c] else None
+                                            for c in CAMERAS)) for s in runs[0]]
+    assert got == RECORDED_BENCH_TICKS
+    for sequential, threaded in zip(*runs, strict=True):
+        assert (threaded.main_camera, threaded.blocked, threaded.scores) == (sequential.main_camera,
+                                                                             sequential.blocked, sequential.scores)
+        assert _debug_equal(dict(threaded.debug), dict(sequential.debug))

@@ -4,8 +4,11 @@ Four synthetic 320 x 240 grey streams (blurred-noise textures, one per camera, w
 amounts: front still, back 0.5 px/frame, left 3 px/frame, right 6 px/frame, so both methods see static and
 moving features. Every method runs on the same frames in the same process, and the naive way sits beside the
 chosen one: the velocity map with dense Farneback flow over the whole image instead of sparse LK at the ORB
-keypoints. The velocity map runs once one camera after another (the default) and once with a camera per
-thread (`workers=2`). The first tick is not timed (no frame pair yet, and OpenCV's lazy initialisation).
+keypoints. Both methods run once one camera after another (the default) and once with cameras in threads
+(`workers`). The first tick is not timed (no frame pair yet, and OpenCV's lazy initialisation).
+
+The `*_ms_per_image` entries split one camera's work into its parts, timed one after another on the first
+`parts_ticks` ticks after the first: what bounds each method's time per 4-camera frame (4 images).
 """
 
 from __future__ import annotations
@@ -16,7 +19,14 @@ from collections.abc import Mapping, Sequence
 import cv2
 import numpy as np
 
-from rigbench.algorithms.camera_selection import FeatureLifetimeSelector, MostFeatures, SelectionPolicy, VelocityMapSelector
+from rigbench.algorithms.camera_selection import (
+    FeatureLifetimeSelector,
+    MostFeatures,
+    SelectionPolicy,
+    VelocityMapSelector,
+)
+from rigbench.algorithms.camera_selection import feature_lifetime as fl
+from rigbench.algorithms.camera_selection import velocity_map as vm
 from rigbench.algorithms.types import CameraIntrinsics, Frame
 
 WIDTH_PX, HEIGHT_PX = 320, 240
@@ -60,7 +70,72 @@ def ms_per_frame(policy: SelectionPolicy, ticks: Sequence[Mapping[str, Frame]], 
     return float(np.median(times_ms))
 
 
-def bench_algorithms(frames: int = 60, seed: int = 0) -> dict[str, float]:
+def _median_ms(seconds: Sequence[float]) -> float:
+    return float(np.median(seconds) * 1e3)
+
+
+def feature_lifetime_parts(
+    ticks: Sequence[Mapping[str, Frame]], cameras: Sequence[str], template: np.ndarray
+) -> dict[str, float]:
+    """Median milliseconds per image of each part of feature_lifetime's per-camera work, and its feature count.
+
+    The parts are those of feature_lifetime.measure_camera and step: SIFT (detection alone is timed once more to
+    split it from the descriptors), the frame's FLANN index, the search of the previous frame's index, the
+    template's search of this frame's index, and the labels. The first tick only primes the previous frames.
+    """
+    params = fl.Params(template=template)
+    sift = fl.make_sift(params)
+    tmpl = fl.make_template(template, sift)
+    names = ("sift_detect", "sift_detect_and_describe", "flann_build", "match_previous", "match_template", "labels")
+    times: dict[str, list[float]] = {name: [] for name in names}
+    features: list[int] = []
+    prev: dict[str, fl.Features | None] = {name: None for name in cameras}
+    next_label = 0
+    for k, frames in enumerate(ticks):
+        for name in cameras:
+            grey = frames[name].image
+            t0 = time.perf_counter()
+            sift.detect(grey, None)
+            t1 = time.perf_counter()
+            keypoints_px, descriptors = fl.detect(grey, sift)
+            t2 = time.perf_counter()
+            index = fl.build_index(descriptors, params)
+            t3 = time.perf_counter()
+            matches = fl.match_previous(prev[name], descriptors, params)
+            t4 = time.perf_counter()
+            fl.identification_count(keypoints_px, descriptors, tmpl, params, index)
+            t5 = time.perf_counter()
+            prev[name], next_label = fl.label_features(prev[name], keypoints_px, descriptors, matches, next_label,
+                                                       index)
+            t6 = time.perf_counter()
+            if k > 0:
+                for part, seconds in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5), strict=True):
+                    times[part].append(seconds)
+                features.append(len(descriptors))
+    out = {f"feature_lifetime_{part}_ms_per_image": _median_ms(times[part]) for part in names}
+    out["feature_lifetime_sift_features_per_image"] = float(np.median(features))
+    return out
+
+
+def velocity_map_parts(ticks: Sequence[Mapping[str, Frame]], cameras: Sequence[str]) -> dict[str, float]:
+    """Median milliseconds per image of the velocity map's two OpenCV calls: ORB detection and sparse LK."""
+    params = vm.Params()
+    orb = vm.make_detector(params)
+    detect_s: list[float] = []
+    flow_s: list[float] = []
+    for prev_frames, frames in zip(ticks[:-1], ticks[1:], strict=True):
+        for name in cameras:
+            t0 = time.perf_counter()
+            keypoints_px = vm.detect_keypoints(prev_frames[name].image, orb)
+            t1 = time.perf_counter()
+            vm.measure_flow(prev_frames[name].image, frames[name].image, keypoints_px, params)
+            t2 = time.perf_counter()
+            detect_s.append(t1 - t0)
+            flow_s.append(t2 - t1)
+    return {"velocity_map_orb_ms_per_image": _median_ms(detect_s), "velocity_map_lk_ms_per_image": _median_ms(flow_s)}
+
+
+def bench_algorithms(frames: int = 60, seed: int = 0, parts_ticks: int = 10) -> dict[str, float]:
     """Milliseconds per 4-camera frame of each camera-selection method, side by side with the naive flow."""
     if frames < 2:
         raise ValueError(f"need at least 2 frames to time a frame pair, got {frames}")
@@ -71,7 +146,9 @@ def bench_algorithms(frames: int = 60, seed: int = 0) -> dict[str, float]:
     sparse_2_threads = ms_per_frame(VelocityMapSelector(workers=2), ticks, cameras)
     dense = ms_per_frame(VelocityMapSelector(flow="farneback"), ticks, cameras)
     lifetime = ms_per_frame(FeatureLifetimeSelector(template=template), ticks, cameras)
+    lifetime_threads = ms_per_frame(FeatureLifetimeSelector(template=template, workers=len(cameras)), ticks, cameras)
     naive_count = ms_per_frame(MostFeatures(), ticks, cameras)
+    parts = ticks[: max(2, min(frames, parts_ticks + 1))]
     frame_period_ms = 1e3 / RATE_HZ
     return {
         "frames": float(frames),
@@ -83,7 +160,10 @@ def bench_algorithms(frames: int = 60, seed: int = 0) -> dict[str, float]:
         "velocity_map_dense_flow_ms_per_frame": dense,
         "velocity_map_dense_over_sparse": dense / sparse,
         "velocity_map_fraction_of_frame_period": sparse / frame_period_ms,
+        **velocity_map_parts(parts, cameras),
         "feature_lifetime_ms_per_frame": lifetime,
+        f"feature_lifetime_{len(cameras)}_threads_ms_per_frame": lifetime_threads,
+        **feature_lifetime_parts(parts, cameras, template),
         "most_features_ms_per_frame": naive_count,
     }
 
