@@ -322,6 +322,17 @@ def bench_render_cmd(
     _report(bench_render(steps=steps, naive_steps=naive_steps), json_out)
 
 
+@bench_app.command("sensors")
+def bench_sensors_cmd(
+    json_out: Annotated[bool, typer.Option("--json", help="print the result as JSON")] = False,
+    frames: Annotated[int, typer.Option(min=1, help="frames per model and size")] = 50,
+) -> None:
+    """Milliseconds per frame of the depth and image noise models, beside their naive (previous) form."""
+    from rigbench.scenarios.bench_sensors import bench_sensors
+
+    _report(bench_sensors(frames=frames), json_out)
+
+
 def _bench_command(function: Callable[..., dict]) -> Callable[..., None]:
     """A `rigbench bench` command for a family's benchmark: its keyword arguments become options, plus --json."""
     params = [p.replace(kind=inspect.Parameter.KEYWORD_ONLY)
