@@ -17,10 +17,9 @@ descriptions for people reading the file.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -125,26 +124,15 @@ class ViewDatabase:
         return int(np.argmin(np.abs(diff)))
 
     # -- files ------------------------------------------------------------------------------------------------------
-    def save(self, path: Path) -> Path:
-        """Written atomically (a temporary file in the same folder, then renamed)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
+    def to_bytes(self) -> bytes:
+        """The database as an .npz file's bytes (written atomically by the caller: scenarios/atomic.py)."""
         meta = {"version": self.key.version, "objects": list(self.objects), "sensor_hash": self.key.sensor_hash,
                 "object_set_hash": self.key.object_set_hash, "pipeline_hash": self.key.pipeline_hash,
                 "distance_m": self.distance_m, "sensor": self.sensor, "pipeline": self.pipeline}
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".npz")
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                np.savez_compressed(fh, histograms=self.histograms, valid=self.valid, bearings_rad=self.bearings_rad,
-                                    meta=np.array(json.dumps(meta, sort_keys=True)))
-            umask = os.umask(0)  # mkstemp's file is owner-only; a database is shared like any cache file
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        return path
+        buffer = io.BytesIO()
+        np.savez_compressed(buffer, histograms=self.histograms, valid=self.valid, bearings_rad=self.bearings_rad,
+                            meta=np.array(json.dumps(meta, sort_keys=True)))
+        return buffer.getvalue()
 
     @classmethod
     def load(cls, path: Path, expected: DatabaseKey | None = None) -> ViewDatabase:

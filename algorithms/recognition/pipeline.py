@@ -195,8 +195,8 @@ class RecognitionPipeline:
         track_ids = self.tracker.update(frame.stamp_s, pose, centroids_base, list(range(len(clusters))))
         out = []
         for (cluster, histogram, states, dist, probs), track, xy in zip(described, track_ids, centroids_odom):
-            obs = ViewObservation(frame.stamp_s, frame.index, int(track), histogram, states, dist, probs, pose, sensor_xy,
-                                  xy, cluster)
+            obs = ViewObservation(frame.stamp_s, frame.index, int(track), histogram, states, dist, probs, pose,
+                                  sensor_xy, xy, cluster)
             self.observations.setdefault(int(track), []).append(obs)
             out.append(obs)
         t3 = time.perf_counter()

@@ -31,7 +31,12 @@ def _median_ms(fn, repeats: int) -> float:
 
 def _frames(n: int):
     """n depth frames of the objects (QVGA Xtion, noise on) and the camera's calibration."""
-    from rigbench.scenarios.families.recognition.database_build import ALONE_SPACING_M, _free_joint_adr, _place_robot, view_pose
+    from rigbench.scenarios.families.recognition.database_build import (
+        ALONE_SPACING_M,
+        free_joint_adr,
+        place_robot,
+        view_pose,
+    )
     from rigbench.sim import presets
     from rigbench.sim.objects import ObjectPlacement, add_objects
     from rigbench.sim.sensors import SensorConfig, SensorSuite
@@ -41,16 +46,17 @@ def _frames(n: int):
     config = WorldConfig(scene="object_room", robot="pioneer3dx", spawn=(0.0, 0.0, 0.0), rig=None, cameras=(cam,))
     root, names = compose(config)
     centres = [((i - 2) * ALONE_SPACING_M, 0.0) for i in range(len(BENCH_OBJECTS))]
-    add_objects([ObjectPlacement(f"b{i}", k, x, y, 0.0) for i, (k, (x, y)) in enumerate(zip(BENCH_OBJECTS, centres))])(root)
+    placements = [ObjectPlacement(f"b{i}", k, x, y, 0.0) for i, (k, (x, y)) in enumerate(zip(BENCH_OBJECTS, centres))]
+    add_objects(placements)(root)
     world = World(compile_mjcf(root), names, config)
     suite = SensorSuite(world, SensorConfig(), scenario="bench/recognition", seed=0)
     try:
         calibration = suite.calibration()["rgbd"]
-        adr = _free_joint_adr(world)
+        adr = free_joint_adr(world)
         frames, step = [], 0
         for i in range(n):
             centre = np.array(centres[i % len(centres)])
-            _place_robot(world, adr, *view_pose(centre, 2 * math.pi * i / max(n, 1), 1.5, calibration.T_base_camera))
+            place_robot(world, adr, *view_pose(centre, 2 * math.pi * i / max(n, 1), 1.5, calibration.T_base_camera))
             while "rgbd" not in suite.due_cameras(step):
                 step += 1
             obs, _ = suite.capture(step)

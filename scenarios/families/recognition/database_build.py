@@ -22,6 +22,7 @@ from rigbench.algorithms.recognition.pipeline import segmentation_params
 from rigbench.algorithms.recognition.segmentation import Segmenter, calibrate_floor
 from rigbench.algorithms.recognition.types import VFH_BINS
 from rigbench.algorithms.recognition.vfh import vfh
+from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.cameras import camera_spec
 from rigbench.scenarios.families.recognition.keys import camera_entry, pipeline_description, sensor_description
 from rigbench.scenarios.spec import ScenarioSpec
@@ -42,7 +43,7 @@ def _grid(n: int) -> list[tuple[float, float]]:
             for i in range(n)]
 
 
-def _free_joint_adr(world: World) -> int:
+def free_joint_adr(world: World) -> int:
     model = world.model
     base = model.body(world.names.base_body).id
     root = model.body_rootid[base]
@@ -52,7 +53,7 @@ def _free_joint_adr(world: World) -> int:
     raise RuntimeError("the robot has no free joint")
 
 
-def _place_robot(world: World, adr: int, x_m: float, y_m: float, yaw_rad: float) -> None:
+def place_robot(world: World, adr: int, x_m: float, y_m: float, yaw_rad: float) -> None:
     world.data.qpos[adr:adr + 3] = (x_m, y_m, SPAWN_CLEARANCE_M)
     world.data.qpos[adr + 3:adr + 7] = yaw_to_quat_wxyz(yaw_rad)
     world.data.qvel[:] = 0.0
@@ -93,14 +94,14 @@ def build_database(spec: ScenarioSpec, kinds: tuple[str, ...], key: DatabaseKey,
     valid = np.zeros((len(kinds), len(bearings)), bool)
     try:
         T_base_camera = suite.calibration()[cam.name].T_base_camera
-        adr = _free_joint_adr(world)
+        adr = free_joint_adr(world)
         params = segmentation_params()
         segmenter = None
         step = 0
         period = max(1, int(round(1.0 / (cam.rate_hz * world.model.opt.timestep))))
         for i, centre in enumerate(centres):
             for j, bearing in enumerate(bearings):
-                _place_robot(world, adr, *view_pose(np.array(centre), float(bearing), db_spec.distance_m,
+                place_robot(world, adr, *view_pose(np.array(centre), float(bearing), db_spec.distance_m,
                                                     T_base_camera))
                 while cam.name not in suite.due_cameras(step):
                     step += 1
@@ -126,5 +127,5 @@ def build_database(spec: ScenarioSpec, kinds: tuple[str, ...], key: DatabaseKey,
     pipeline = pipeline_description(spec) | {"invalid_views": int((~valid).sum())}
     database = ViewDatabase(key, tuple(kinds), bearings, histograms, valid, db_spec.distance_m, sensor, pipeline)
     if path is not None:
-        database.save(path)
+        write_bytes(path, database.to_bytes())
     return database

@@ -132,8 +132,9 @@ def orbit_plan(spec: ScenarioSpec, seed: int, kinds: tuple[str, ...], camera_rat
     ring_xy = c0 + ring * np.array([math.cos(first.start_bearing_rad), math.sin(first.start_bearing_rad)])
     # Start on the first ring point, facing the object (the follower turns onto the radius first).
     heading = math.degrees(math.atan2(c0[1] - ring_xy[1], c0[0] - ring_xy[0]))
-    return OrbitPlan(tuple(objects), tuple(passes), tuple((round(float(x), 4), round(float(y), 4)) for x, y in waypoints[1:]),
-                     speed, (round(float(ring_xy[0]), 4), round(float(ring_xy[1]), 4), round(heading, 3)))
+    route = tuple((round(float(x), 4), round(float(y), 4)) for x, y in waypoints[1:])
+    start = (round(float(ring_xy[0]), 4), round(float(ring_xy[1]), 4), round(heading, 3))
+    return OrbitPlan(tuple(objects), tuple(passes), route, speed, start)
 
 
 def jittered(spec: ScenarioSpec, seed: int) -> tuple[ObjectEntry, ...]:

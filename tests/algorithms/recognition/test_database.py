@@ -29,9 +29,15 @@ def _database(key: DatabaseKey = KEY) -> ViewDatabase:
                         {"camera": "xtion"}, {"views": 8})
 
 
+def _saved(db: ViewDatabase, folder) -> object:
+    path = folder / "views.npz"
+    path.write_bytes(db.to_bytes())
+    return path
+
+
 def test_round_trip(tmp_path) -> None:
     db = _database()
-    loaded = ViewDatabase.load(db.save(tmp_path / "views.npz"), expected=KEY)
+    loaded = ViewDatabase.load(_saved(db, tmp_path), expected=KEY)
     assert loaded.objects == db.objects and loaded.key == KEY
     np.testing.assert_array_equal(loaded.histograms, db.histograms)
     np.testing.assert_array_equal(loaded.valid, db.valid)
@@ -43,7 +49,7 @@ def test_round_trip(tmp_path) -> None:
 @pytest.mark.parametrize("field, words", [("sensor_hash", "sensor"), ("object_set_hash", "object set"),
                                           ("pipeline_hash", "segmentation"), ("version", "format version")])
 def test_a_foreign_database_is_refused_saying_what_differs(tmp_path, field, words) -> None:
-    path = _database().save(tmp_path / "views.npz")
+    path = _saved(_database(), tmp_path)
     other = dataclasses.replace(KEY, **{field: 99 if field == "version" else "x" * 64})
     with pytest.raises(DatabaseError, match=words):
         ViewDatabase.load(path, expected=other)

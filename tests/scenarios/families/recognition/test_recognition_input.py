@@ -52,19 +52,22 @@ def test_a_scene_without_a_floor_is_refused(tmp_path) -> None:
     assert info.value.field == "world.scene" and "no floor" in info.value.message
 
 
+def _small_database(key: DatabaseKey) -> ViewDatabase:
+    return ViewDatabase(key, ("trash_can", "fan"), equally_spaced_bearings(8), np.ones((2, 8, VFH_BINS), np.float32),
+                        np.ones((2, 8), bool))
+
+
 def test_a_foreign_database_is_refused_at_load(tmp_path) -> None:
     spec = load("recognition/orbits", [SMALL])
     key = database_key(spec)
     other = DatabaseKey(key.sensor_hash, "0" * 64, key.pipeline_hash)  # made for other objects
     path = tmp_path / "foreign.npz"
-    ViewDatabase(other, ("trash_can", "fan"), equally_spaced_bearings(8), np.ones((2, 8, VFH_BINS), np.float32),
-                 np.ones((2, 8), bool)).save(path)
+    path.write_bytes(_small_database(other).to_bytes())
     with pytest.raises(ScenarioError) as info:
         load("recognition/orbits", [SMALL, f"recognition.database.file={path}"])
     assert info.value.field == "recognition.database.file" and "object set" in info.value.message
     # the same file with the right key loads
-    ViewDatabase(key, ("trash_can", "fan"), equally_spaced_bearings(8), np.ones((2, 8, VFH_BINS), np.float32),
-                 np.ones((2, 8), bool)).save(path)
+    path.write_bytes(_small_database(key).to_bytes())
     assert load("recognition/orbits", [SMALL, f"recognition.database.file={path}"]).recognition.database.file
 
 
