@@ -25,13 +25,14 @@ from dm_control import mjcf
 
 SCENES_DIR = Path(__file__).resolve().parents[2] / "scenes"
 TEXTURES_DIR = SCENES_DIR / "textures"
-SCENES = ("office", "lab", "corridor", "hrc_cell")
+SCENES = ("office", "lab", "corridor", "hrc_cell", "object_room")
 OFFICE_LOOP_SITES = tuple(f"loop_{k:02d}" for k in range(10))
 REQUIRED_SITES = {
     "office": ("spawn", *OFFICE_LOOP_SITES),
     "lab": ("spawn", "person_start", "block_front"),
     "corridor": ("spawn", "person_enter", "corridor_end"),
     "hrc_cell": ("spawn", "person_start", "table_centre"),
+    "object_room": ("spawn",),
 }
 FREE_BODIES = {"hrc_cell": ("ball", "green_box", "target_brick")}
 
