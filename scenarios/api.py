@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import shutil
 import tempfile
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -100,7 +100,8 @@ def check_outputs(out: str | Path | None = None, rerun: str | Path | None = None
 def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out: str | Path | None = None,
         rerun: str | Path | None = None, set: Mapping[str, Any] | None = None,  # noqa: A002
         overrides: Sequence[str] = (), force: bool = False, timeout: float | None = None, plugins: bool = True,
-        parameters: Mapping[str, Any] | None = None, scenario_file: str | Path | None = None) -> RunResult:
+        parameters: Mapping[str, Any] | None = None, scenario_file: str | Path | None = None,
+        progress: Callable[[float, float, float], None] | None = None) -> RunResult:
     """Run one scenario (a spec from `load`, or a name or file loaded with `set` / `overrides`) and return its
     RunResult: `.status` ("passed", "failed", "error"), `.metrics`, `.criteria`, `.frames`, `.exit_code`,
     `.to_json()` (the metrics.json document).
@@ -108,7 +109,8 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
     Writes nothing unless asked: `out` is a new or empty folder (force: replace one whole), filled through a hidden
     staging folder; `rerun` a Rerun recording (.rrd). Outputs are checked before the world is built. `timeout`
     (seconds of wall time, checked in the run's loop) stops the run and records it as an error. `parameters` are recorded in
-    the result (default: `set`, or the "key=value" overrides). Raises RigbenchError on bad input only: a run that
+    the result (default: `set`, or the "key=value" overrides). `progress(sim_s, duration_s, wall_s)` is called as the
+    run goes (every half second of sim time). Raises RigbenchError on bad input only: a run that
     fails is a result with status "error" (`.error`, `.traceback`)."""
     from rigbench.scenarios.spec import ScenarioSpec
 
@@ -129,7 +131,8 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
     rerun_path = Path(rerun) if rerun is not None else None
     if out is None:
         return runner.run(spec, seed=seed, out_dir=None, rerun_path=rerun_path, parameters=dict(parameters),
-                          timeout_s=timeout, scenario_file=Path(scenario_file) if scenario_file else None)
+                          timeout_s=timeout, scenario_file=Path(scenario_file) if scenario_file else None,
+                          progress=progress)
     from rigbench.scenarios.outputs import staged_dir
 
     with staged_dir(Path(out)) as stage:
@@ -138,7 +141,8 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
             # (written straight to `out`, it would be replaced with the folder).
             rerun_path = stage / rerun_path.resolve().relative_to(Path(out).resolve())
         return runner.run(spec, seed=seed, out_dir=stage, rerun_path=rerun_path, parameters=dict(parameters),
-                          timeout_s=timeout, scenario_file=Path(scenario_file) if scenario_file else None)
+                          timeout_s=timeout, scenario_file=Path(scenario_file) if scenario_file else None,
+                          progress=progress)
 
 
 def scenarios(tag: str | None = None, *, plugins: bool = False) -> list[dict[str, Any]]:

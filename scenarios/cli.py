@@ -165,8 +165,12 @@ def run_cmd(
     console.print(f"running [bold]{spec.name}[/] seed {seed}: {spec.duration_s:g} s of sim time")
     from rigbench.scenarios.loader import resolve
 
-    result = api.run(spec, seed=seed, out=out, rerun=rerun, force=force, timeout=timeout, parameters=dict(
-        s.split("=", 1) for s in (set_ or [])), scenario_file=resolve(scenario))  # through a staging folder
+    from rigbench.scenarios.run_progress import RunProgress
+
+    with RunProgress(f"{spec.name} seed {seed}") as progress:  # a bar on a terminal only, never in CI logs
+        result = api.run(spec, seed=seed, out=out, rerun=rerun, force=force, timeout=timeout, parameters=dict(
+            s.split("=", 1) for s in (set_ or [])), scenario_file=resolve(scenario),
+            progress=progress)  # through a staging folder
     tables = _out(json_out)
     table = Table("metric", "value", title=f"{spec.name} (seed {seed}): {result.status}")
     for k, v in result.metrics.items():

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -40,6 +41,10 @@ CONTROL_RATE_HZ = 50.0
 STAGES = ("build", "control", "people", "render", "sensor_models", "sensors_other", "method", "scorer", "recording",
           "physics", "finish")
 DEADLINE_CHECK_EVERY = 50  # physics steps between looks at the clock (0.1 s of sim time at 2 ms)
+PROGRESS_EVERY_S = 0.5  # sim seconds between progress reports (a terminal's progress bar; none in CI logs)
+
+# progress(sim_s, duration_s, wall_s): how far a run is, for a progress bar; called from the run's own loop.
+Progress = Callable[[float, float, float], None]
 
 
 class RunTimeout(Exception):
@@ -106,12 +111,13 @@ def evaluate(spec: ScenarioSpec, metrics: dict[str, float]) -> list[dict[str, An
 def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = None,
         rerun_path: Path | None = None, parameters: dict[str, Any] | None = None,
         families: FamilyRegistry = FAMILIES, scenario_file: Path | None = None,
-        timeout_s: float | None = None) -> RunResult:
+        timeout_s: float | None = None, progress: Progress | None = None) -> RunResult:
     """Run a validated scenario (from `loader.load`, with the same registry). Never raises for a failure of the run
     itself: that becomes status 'error'.
 
     scenario_file: the YAML file the spec was loaded from, whose repository's commit the provenance records; by
-    default the file of that name under scenarios/suites/ (or that folder) when there is one."""
+    default the file of that name under scenarios/suites/ (or that folder) when there is one. progress: called every
+    PROGRESS_EVERY_S of sim time with (sim seconds so far, duration, wall seconds so far)."""
     seed = spec.seed if seed is None else seed
     result = RunResult(spec.name, seed, False, "error", scorer=spec.scorer, scenario_hash=spec.content_hash(),
                        parameters=dict(parameters or {}))
@@ -119,7 +125,7 @@ def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = N
                                        scenario_file=scenario_file or _default_scenario_file(spec.name))
     t0 = time.perf_counter()
     try:
-        _simulate(spec, seed, result, out_dir, rerun_path, families, t0, timeout_s)
+        _simulate(spec, seed, result, out_dir, rerun_path, families, t0, timeout_s, progress)
         result.criteria = evaluate(spec, result.metrics)
         result.passed = all(c["passed"] for c in result.criteria)
         result.status = "passed" if result.passed else "failed"
@@ -148,7 +154,8 @@ def _default_scenario_file(name: str) -> Path:
 
 
 def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | None, rerun_path: Path | None,
-              families: FamilyRegistry, t0: float, timeout_s: float | None) -> None:
+              families: FamilyRegistry, t0: float, timeout_s: float | None,
+              progress: Progress | None = None) -> None:
     deadline = t0 + timeout_s if timeout_s is not None else None
     family = families.for_scorer(spec.scorer)
     result.family = family.name
@@ -188,7 +195,10 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
         clock = time.perf_counter
         spent = dict.fromkeys(STAGES, 0.0)
         spent["build"] = clock() - t0
+        progress_every = max(1, int(round(PROGRESS_EVERY_S / dt)))
         for step in range(steps):
+            if progress is not None and step % progress_every == 0:
+                progress(step * dt, spec.duration_s, clock() - t0)
             # A deadline on the wall clock, looked at in the loop (not a signal: one can land where it is swallowed).
             if deadline is not None and step % DEADLINE_CHECK_EVERY == 0 and time.perf_counter() > deadline:
                 raise RunTimeout(f"the run took longer than its timeout of {timeout_s:g} s (at sim time "
@@ -232,6 +242,8 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
         if recording is not None:
             recording.log_metrics(result.metrics)
         spent["finish"] = clock() - t
+        if progress is not None:
+            progress(result.sim_s, spec.duration_s, clock() - t0)
         spent.update(suite.seconds)
         result.stages_s = {stage: round(spent[stage], 4) for stage in STAGES}
     finally:

@@ -33,7 +33,8 @@ from rigbench.algorithms.recognition.types import Cluster, FloorPlane
 from rigbench.algorithms.recognition.vfh import vfh
 from rigbench.algorithms.types import CameraCalibration, Frame, Pose2D
 
-# Bumped when the segmentation or the descriptor changes what a database holds (the database key hashes it).
+# Bumped when the segmentation or the descriptor changes what a database holds (the database key hashes it, and
+# the source of the modules the database comes from: scenarios/families/recognition/keys.py).
 PIPELINE_VERSION = 2
 METHODS = ("mono", "multi", "multi_odom")
 

@@ -37,7 +37,26 @@ def pipeline_description(spec: ScenarioSpec) -> dict[str, Any]:
 
     db = spec.recognition.database
     return {"pipeline_version": PIPELINE_VERSION, "segmentation": dataclasses.asdict(segmentation_params()),
-            "views": db.views, "distance_m": db.distance_m}
+            "views": db.views, "distance_m": db.distance_m, "source": source_hash()}
+
+
+# The code a database's contents come from: any change to it (a faster noise model that draws another stream, a
+# fixed segmentation step) makes a new key, so a version constant someone forgot to bump never leaves a stale
+# database in use (it happened once: views built with a half-finished noise model kept their key).
+SOURCE_MODULES = ("rigbench.sim.depth", "rigbench.algorithms.recognition.segmentation",
+                  "rigbench.algorithms.recognition.vfh", "rigbench.scenarios.families.recognition.database_build")
+
+
+def source_hash() -> str:
+    """SHA-256 of the source files of SOURCE_MODULES, in order."""
+    import hashlib
+    import importlib.util
+
+    digest = hashlib.sha256()
+    for name in SOURCE_MODULES:
+        origin = importlib.util.find_spec(name).origin
+        digest.update(name.encode() + b"\0" + Path(origin).read_bytes() + b"\0")
+    return digest.hexdigest()
 
 
 def database_key(spec: ScenarioSpec) -> DatabaseKey:

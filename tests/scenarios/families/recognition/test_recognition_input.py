@@ -78,3 +78,20 @@ def test_the_command_line_exits_2_naming_the_field(tmp_path) -> None:
     assert out.returncode == 2, out.stdout + out.stderr
     assert "recognition.method.k_neighbours" in out.stdout + out.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_the_database_key_follows_the_code_its_views_come_from(tmp_path, monkeypatch) -> None:
+    import sys
+
+    from rigbench.scenarios.families.recognition import keys
+
+    module = tmp_path / "noise_model_for_test.py"
+    module.write_text("SIGMA = 1.0\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(keys, "SOURCE_MODULES", ("noise_model_for_test",))
+    spec = load("recognition/orbits", [SMALL])
+    before = keys.database_key(spec)
+    assert keys.database_key(spec) == before
+    module.write_text("SIGMA = 1.1\n")  # a change nobody versioned
+    sys.modules.pop("noise_model_for_test", None)
+    assert keys.database_key(spec).pipeline_hash != before.pipeline_hash
