@@ -94,8 +94,6 @@ class RecognitionOutput:
     track_xy_odom: Mapping[int, npt.NDArray[np.float64]]  # every track's current position estimate
     floor: FloorPlane | None
     timing_ms: Mapping[str, float]
-    # multi_odom's answer so far for every track observed in this frame (what the robot believes now)
-    decisions: Mapping[int, Decision] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, slots=True)
@@ -200,12 +198,11 @@ class RecognitionPipeline:
                                   sensor_xy, xy, cluster)
             self.observations.setdefault(int(track), []).append(obs)
             out.append(obs)
-        t3 = time.perf_counter()
-        timing["tracking"] = 1e3 * (t3 - t2)
+        timing["tracking"] = 1e3 * (time.perf_counter() - t2)
         positions = {t.id: np.asarray(t.position_odom_m, np.float64).copy() for t in self.tracker.tracks}
-        decisions = {t: self.decision(t) for t in sorted({o.track_id for o in out})}
-        timing["hmm"] = 1e3 * (time.perf_counter() - t3)
-        return RecognitionOutput(frame.stamp_s, frame.index, tuple(out), positions, self.floor, timing, decisions)
+        # The per-track answers are decoded on demand (`decision`): decoding every observed track at every frame
+        # would cost a Viterbi pass over the whole track per frame, for a result only a recording shows.
+        return RecognitionOutput(frame.stamp_s, frame.index, tuple(out), positions, self.floor, timing)
 
     def decision(self, track_id: int, method: str = "multi_odom", n: int | None = None) -> Decision:
         """A method's answer for a track from its first `n` observations (all by default)."""

@@ -14,7 +14,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from rigbench.algorithms.recognition.pipeline import RecognitionOutput
+from rigbench.algorithms.recognition.pipeline import RecognitionOutput, decide
 from rigbench.scenarios.context import RunContext
 
 PALETTE = np.array([[230, 25, 75], [60, 180, 75], [255, 225, 25], [0, 130, 200], [245, 130, 48], [145, 30, 180],
@@ -27,11 +27,13 @@ class RecognitionViews:
     def __init__(self, ctx: RunContext) -> None:
         self.camera = ctx.spec.recognition.camera
         self.T_base_camera = ctx.calibration[self.camera].T_base_camera
-        from rigbench.scenarios.families.recognition.host import load_database
+        from rigbench.scenarios.families.recognition.host import load_database, recognition_params
 
-        database = load_database(ctx)
-        self.objects, self.n_view = database.objects, database.n_view
+        self.database = load_database(ctx)
+        self.params = recognition_params(ctx)
+        self.objects, self.n_view = self.database.objects, self.database.n_view
         self._answer: dict[int, str] = {}
+        self._observations: dict[int, list] = {}  # per track, what the node reported (the recording decodes them)
 
     def views(self) -> list[Any]:
         return [rrb.Horizontal(
@@ -56,7 +58,12 @@ class RecognitionViews:
             rec.log("/world/recognition/clusters", rr.Points3D(cloud, colors=np.concatenate(colours), radii=0.01))
         else:
             rec.log("/world/recognition/clusters", rr.Clear(recursive=False))
-        for track, d in output.decisions.items():
+        for ob in output.observations:
+            self._observations.setdefault(ob.track_id, []).append(ob)
+        # multi_odom's answer so far for each track seen in this frame, as the node would give it now
+        decisions = {t: decide(self._observations[t], output.track_xy_odom[t], self.database, self.params,
+                               "multi_odom") for t in sorted({ob.track_id for ob in output.observations})}
+        for track, d in decisions.items():
             self._answer[track] = self.objects[d.object]
         if output.track_xy_odom:
             ids = sorted(output.track_xy_odom)
@@ -64,7 +71,7 @@ class RecognitionViews:
             rec.log("/world/recognition/tracks", rr.Points3D(
                 np.c_[xy, np.full(len(ids), 0.05)], radii=0.08, colors=PALETTE[np.array(ids) % len(PALETTE)],
                 labels=[f"track {i}: {self._answer.get(i, '?')}" for i in ids]))
-        for track, d in output.decisions.items():
+        for track, d in decisions.items():
             state = d.objects[-1] * self.n_view + d.views[-1]
             rec.log(f"/metrics/recognition/decoded_state/track_{track}", rr.Scalars(float(state)))
         rec.log("/metrics/counts/clusters", rr.Scalars(float(len(output.observations))))

@@ -189,11 +189,14 @@ class RecognitionScorer:
         online: dict[str, tuple[list[float], list[float]]] = {m: ([], []) for m in METHODS}
         per_track: dict[str, tuple[list[float], list[float]]] = {m: ([], []) for m in METHODS}
         curve: dict[int, dict[str, list[float]]] = {}
+        mono_rows: list[tuple[bool, float]] = []  # (single view right, offset from the nearest database bearing)
         rows = []
         for track, (dominant, recs) in sorted(scored.items()):
             obs = [r.observation for r in recs]
             xy = self.track_xy.get(track, obs[-1].centroid_xy_odom)
             mono = decide(obs, xy, self.database, self.params, "mono")
+            mono_rows += [(self._kind_right(o, r.instance), r.offset_rad) for r, o in zip(recs, mono.objects)
+                          if r.offset_rad is not None]
             row: dict = {"track": track, "object": self.kind[dominant], "observations": len(recs)}
             for k in range(1, len(recs) + 1):
                 here = recs[k - 1]
@@ -221,10 +224,6 @@ class RecognitionScorer:
             metrics[f"view_accuracy_{m}_track"] = float(np.mean(per_track[m][1]))
         # Single views by how far the camera was from a database bearing: the sparse database's share of the errors.
         spacing = 2 * math.pi / self.database.n_view
-        mono_rows = [(self._kind_right(db_obj, r.instance), r.offset_rad)
-                     for _, (_, recs) in scored.items()
-                     for r, db_obj in zip(recs, decide([x.observation for x in recs], np.zeros(2), self.database,
-                                                       self.params, "mono").objects) if r.offset_rad is not None]
         near = [ok for ok, off in mono_rows if off <= spacing / 6]
         between = [ok for ok, off in mono_rows if off >= spacing / 3]
         if near:
