@@ -11,7 +11,8 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from rigbench.scenarios.families.base import Family, Host, RecordViews, Scorer, TruthRequest
-from rigbench.scenarios.families.camera_selection.metrics import SELECT_METRICS, SWITCH_METRICS
+from rigbench.scenarios.families.camera_selection.metrics import SWITCH_METRICS
+from rigbench.scenarios.families.camera_selection.metrics_select import SELECT_METRICS
 from rigbench.scenarios.families.camera_selection.task import SECTIONS, validate
 
 if TYPE_CHECKING:

@@ -19,7 +19,7 @@ from rigbench.algorithms.camera_selection import SegmentSelection, Selection
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.context import RunContext
-from rigbench.scenarios.families.camera_selection.metrics import segment_agreement
+from rigbench.scenarios.families.camera_selection.metrics_select import segment_agreement
 from rigbench.scenarios.families.camera_selection.oracle_segments import (
     SegmentOracle,
     identification_score,

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rigbench.scenarios.families.camera_selection.metrics import SWITCH_METRIC_NAMES, SwitchTimeline, segment_agreement, switch_metrics
+from rigbench.scenarios.families.camera_selection.metrics import SWITCH_METRIC_NAMES, SwitchTimeline, switch_metrics
+from rigbench.scenarios.families.camera_selection.metrics_select import segment_agreement
 
 CAMERAS = ("front", "right", "back", "left")
 RATE_HZ = 10.0
