@@ -102,7 +102,8 @@ def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str
             elif a.do == "raise_hand":
                 actions.append(P.RaiseHand(a.duration_s, side=a.side))
             elif a.do == "cover_lens":
-                actions.append(P.CoverLens(camera(a.camera), a.duration_s, distance_m=a.distance_m))
+                actions.append(P.CoverLens(camera(a.camera), a.duration_s, distance_m=a.distance_m,
+                                           tremble_mm=a.tremble_mm, tremble_hz=a.tremble_hz))
             elif a.do == "wait_until":
                 actions.append(P.WaitUntil(max(0.0, a.t_s + dt)))
             elif a.do == "loiter":
@@ -113,9 +114,12 @@ def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str
                 actions.append(P.Pick(a.body))
             elif a.do == "place":
                 actions.append(P.Place(xy(a.to), a.height_m))
+        wear = person.clothing
         out.append(P.PersonConfig(name=person.name, start_xy_m=xy(person.start), start_yaw_deg=person.start_yaw_deg,
                                   height_m=person.height_m, start_s=max(0.0, person.start_s + dt),
-                                  actions=tuple(actions)))
+                                  actions=tuple(actions), shirt_rgba=(*wear.shirt_rgb, 1.0),
+                                  trousers_rgba=(*wear.trousers_rgb, 1.0),
+                                  clothing=P.Clothing(wear.pattern, wear.scale_m, (*wear.pattern_rgb, 1.0))))
     return tuple(out)
 
 

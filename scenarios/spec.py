@@ -184,6 +184,10 @@ class CoverLensSpec(_Strict):
     camera: str
     duration_s: Float = Field(gt=0, le=3600)
     distance_m: Float = Field(0.03, gt=0, le=0.5)
+    # A held hand trembles (physiological tremor: a few mm at about 8-12 Hz); 0 keeps the palm perfectly still.
+    tremble_mm: Float = Field(0.0, ge=0, le=50, description="peak offset of the palm along each image axis, in the "
+                              "lens plane; 0 = a still palm")
+    tremble_hz: Float = Field(8.0, gt=0, le=30, description="frequency of the tremble")
 
 
 class WaitUntilSpec(_Strict):
@@ -218,12 +222,36 @@ ActionSpec = Annotated[Union[WalkSpec, StandSpec, TurnSpec, RaiseHandSpec, Cover
                              FallSpec, PickSpec, PlaceSpec], Field(discriminator="do")]
 
 
+Unit = Annotated[float, Strict(), Field(ge=0.0, le=1.0)]
+RGB = tuple[Unit, Unit, Unit]
+# The colours people have always worn: sim/people/script.py's SHIRT_RGBA, TROUSERS_RGBA and PATTERN_RGBA (repeated
+# here so that loading a scenario does not import the simulator; tests/sim/test_people.py checks that they agree).
+SHIRT_RGB = (0.22, 0.38, 0.72)
+TROUSERS_RGB = (0.20, 0.21, 0.27)
+PATTERN_RGB = (0.93, 0.91, 0.86)
+
+
+class ClothingSpec(_Strict):
+    """What a person wears: shirt (torso, arms) and trousers (pelvis, legs) in their colours, plain or patterned with
+    `pattern_rgb` in cells of `scale_m` (textures generated at build time, each person's own; see sim/people/figure.py).
+    A patterned person is full of corners, so a method must tell them from the background by motion, not texture."""
+
+    pattern: Literal["plain", "checker", "stripes", "noise"] = Field(
+        "plain", description="plain: no texture; checker: squares; stripes: bands across limbs and trunk; noise: "
+        "blocks of random shade (seeded by the person's name)")
+    scale_m: Float = Field(0.05, ge=0.005, le=1.0, description="size of a check, width of a band, side of a block")
+    shirt_rgb: RGB = SHIRT_RGB
+    trousers_rgb: RGB = TROUSERS_RGB
+    pattern_rgb: RGB = Field(PATTERN_RGB, description="the pattern's second colour")
+
+
 class PersonSpec(_Strict):
     name: str = Field(pattern=r"^[A-Za-z0-9_]+$")
     start: XY
     start_yaw_deg: Angle = 0.0
     start_s: Float = Field(0.0, ge=0, le=3600, description="the script starts then (standing still before)")
     height_m: Float = Field(1.75, gt=1.0, lt=2.2)
+    clothing: ClothingSpec = ClothingSpec()
     actions: tuple[ActionSpec, ...] = ()
 
 

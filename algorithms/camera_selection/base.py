@@ -34,12 +34,31 @@ checks that the result is a SelectionPolicy. The smallest useful policy, in a us
 
 Policies may keep state between steps, but build it from frozen parameters in `reset`, so two runs with the
 same frames give the same selections.
+
+Two optional hooks, for policies that use more than frames (a policy without them, such as the example above,
+is still a SelectionPolicy and the host simply does not call them):
+
+    set_calibration(calibrations)           camera name -> CameraCalibration (intrinsics, T_base_camera) of the
+                                            cameras the policy was reset with; the host calls it once after
+                                            reset, when the policy has the method (`UsesCalibration`)
+    observe_odometry(reading)               every OdometryReading the robot delivers (wheel odometry, base frame
+                                            z up), in stamp order, each before the step() of the same tick; the
+                                            host calls it when the policy has the method (`UsesOdometry`)
+
+Calibration is what a robot's calibration file holds and odometry is what its firmware reports: neither is ground
+truth. A policy that needs a hook it was not given says so at its first step (the velocity map with
+`ego_compensation` does); one that can do without ignores its absence.
+
+Pixel parameters of the built-in policies are given at a reference sensor, paper 000's Guidance camera
+(`GUIDANCE`: 320 x 240, fx = 247 px, 18 fps), and each policy scales what must scale to the camera it runs on
+(`ReferenceSensor`; see each policy's docstring for what it scales and why).
 """
 
 from __future__ import annotations
 
 import importlib
 import inspect
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
@@ -48,7 +67,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from rigbench.algorithms.types import Frame
+from rigbench.algorithms.types import CameraCalibration, CameraIntrinsics, Frame, OdometryReading
 
 
 class PolicyLoadError(ValueError):
@@ -90,7 +109,57 @@ class SelectionPolicy(Protocol):
     def step(self, frames: Mapping[str, Frame]) -> Selection: ...
 
 
+@runtime_checkable
+class UsesCalibration(Protocol):
+    """Optional hook: a policy that wants the cameras' calibration (called once after reset)."""
+
+    def set_calibration(self, calibrations: Mapping[str, CameraCalibration]) -> None: ...
+
+
+@runtime_checkable
+class UsesOdometry(Protocol):
+    """Optional hook: a policy that wants every odometry reading (called before the step() of its tick)."""
+
+    def observe_odometry(self, reading: OdometryReading) -> None: ...
+
+
 PolicyFactory = Callable[..., SelectionPolicy]
+
+
+@dataclass(frozen=True, slots=True)
+class ReferenceSensor:
+    """The camera a policy's pixel parameters were set at, and how to carry them to another camera."""
+
+    width_px: int
+    height_px: int
+    fx_px: float
+    rate_hz: float
+
+    def area_ratio(self, intrinsics: CameraIntrinsics) -> float:
+        """The camera's image area over the reference's (1.0 exactly at the reference size)."""
+        return (intrinsics.width_px * intrinsics.height_px) / (self.width_px * self.height_px)
+
+    def scale_count(self, count: int, intrinsics: CameraIntrinsics) -> int:
+        """A count of image features (an ORB cap, a keypoint threshold) at the camera's image area, at least 1:
+        a textured view offers features in proportion to its pixels."""
+        return max(1, round(count * self.area_ratio(intrinsics)))
+
+    def scale_pyramid_levels(self, levels: int, intrinsics: CameraIntrinsics, scale_factor: float = 1.2) -> int:
+        """Pyramid levels at the camera's width, at least 1: the levels that cover the same range of feature
+        sizes in the scene (and keep the coarsest level the same size in pixels), levels + round(log(width /
+        width_ref) / log(scale_factor)); `levels` exactly at the reference width."""
+        extra = round(math.log(intrinsics.width_px / self.width_px) / math.log(scale_factor))
+        return max(1, levels + extra)
+
+    def scale_image_speed(self, speed_px: float, intrinsics: CameraIntrinsics, rate_hz: float) -> float:
+        """An image speed in px/frame at the camera: the same angular rate (rad/s) in its pixels and frames,
+        speed * (fx / fx_ref) * (rate_ref / rate). Exactly `speed_px` at the reference."""
+        return speed_px * (intrinsics.fx_px / self.fx_px) * (self.rate_hz / rate_hz)
+
+
+# Paper 000's sensor: the DJI Guidance's grey cameras, 320 x 240 at 18 fps, f = 247 px (its ROS driver's
+# calibration, the value velocity_map's V_min note derives its numbers from).
+GUIDANCE = ReferenceSensor(width_px=320, height_px=240, fx_px=247.0, rate_hz=18.0)
 
 
 _OLD_ROOTS = frozenset({"algorithms"})

@@ -16,17 +16,30 @@ runs:
       - rig.focal_px=123.5
       - "cameras=[{name: floor, preset: floor_camera}]"
       - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: path_length_m, success: ">= 2.5", acceptable: ">= 2.0"}, {metric: odom_ate_m, success: "<= 0.05", acceptable: "<= 0.1"}, {metric: odom_heading_drift_deg, success: "<= 3", acceptable: "<= 5"}]'
-  # Paper 000 at 160x120: the ORB cap scales with the image area (500 -> 125), so the velocity map's fixed
-  # histogram range [0, orb_features] keeps its meaning; 10-12 s covers the block and the switch.
+  # Paper 000 at 160x120 with the paper's parameters: the methods scale what depends on the image themselves (the
+  # ORB cap with the area, 500 -> 125; V_min with the focal length and frame rate); 10-12 s covers the block and
+  # the switch. Beside the paper's method, the baselines on the same block, and the limits: a turned robot, a
+  # transient crossing, textured clothing, turning in place (with and without ego-motion compensation).
   - scenario: camera_switch/static_block
-    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, "selection.params={orb_features: 125}",
-          duration_s=10]
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10]
+  - scenario: camera_switch/static_block
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10, selection.method=motion_energy]
+  - scenario: camera_switch/static_block
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10, selection.method=most_features]
   - scenario: camera_switch/static_block_hand
-    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, "selection.params={orb_features: 125}",
-          duration_s=10]
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10]
   - scenario: camera_switch/dynamic_forward
-    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, "selection.params={orb_features: 125}",
-          duration_s=12]
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=12]
+  - scenario: camera_switch/static_block_turned
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10]
+  - scenario: camera_switch/transient_crossing
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=12]
+  - scenario: camera_switch/static_block_textured
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10]
+  - scenario: camera_switch/turn_in_place
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10]
+  - scenario: camera_switch/turn_in_place
+    set: [rig.width_px=160, rig.height_px=120, rig.focal_px=123.5, duration_s=10, "selection.params={ego_compensation: true}"]
   # Paper 001: five 2 s segments at 160x120 (the full scenario has fifty at 320x240).
   - scenario: camera_select/hrc_testbed
     set:

@@ -17,11 +17,11 @@ geoms to people for segmentation ground truth, `People.state` gives position, he
 
 from rigbench.sim.people.figure import COVER_ZNEAR, PARTS, Figure, attach_people, body_name, person_of_body
 from rigbench.sim.people.runtime import RUN_SPEED_M_S, People, PersonState
-from rigbench.sim.people.script import (Action, CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick, Place, RaiseHand,
-                               Stand, Turn, WaitUntil, Walk)
+from rigbench.sim.people.script import (Action, Clothing, CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick,
+                                        Place, RaiseHand, Stand, Turn, WaitUntil, Walk)
 
 __all__ = [
-    "Action", "COVER_ZNEAR", "CoverLens", "Fall", "Figure", "Loiter", "PARTS", "People", "PeopleError", "PersonConfig",
-    "PersonState", "Pick", "Place", "RUN_SPEED_M_S", "RaiseHand", "Stand", "Turn", "WaitUntil", "Walk",
+    "Action", "COVER_ZNEAR", "Clothing", "CoverLens", "Fall", "Figure", "Loiter", "PARTS", "People", "PeopleError",
+    "PersonConfig", "PersonState", "Pick", "Place", "RUN_SPEED_M_S", "RaiseHand", "Stand", "Turn", "WaitUntil", "Walk",
     "attach_people", "body_name", "person_of_body",
 ]

@@ -17,13 +17,17 @@ so a part cannot be called person/<name>/<part> (that would need nested attachme
 from __future__ import annotations
 
 import math
+import zlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+import cv2
+import numpy as np
+import numpy.typing as npt
 from dm_control import mjcf
 
 from rigbench.sim.people import quat as Q
-from rigbench.sim.people.script import CoverLens, PeopleError, PersonConfig
+from rigbench.sim.people.script import Clothing, CoverLens, PeopleError, PersonConfig
 
 PREFIX = "person"
 SEP = "."
@@ -233,17 +237,83 @@ def pose_parts(fig: Figure, x_m: float, y_m: float, yaw_rad: float, *, leg_pitch
     return [to_world(p, q) for p, q in parts]
 
 
-def _add_geom(body: mjcf.Element, prefix: str, spec: dict, colours: dict[str, tuple]) -> None:
+# -- clothing patterns ------------------------------------------------------------------------------------------
+# MuJoCo (measured on 4.0.1) maps a 2d texture on a primitive with texuniform="false" through the primitive's own
+# texture coordinates: every face of a box shows the whole image once, stretched to the face (image x along the
+# face's horizontal for the upright faces), and a capsule shows it once around its circumference (image x) and once
+# along its length (image y). So each garment piece gets its own image whose cell count matches that piece's size:
+# cells come out scale_m wide on the front of the trunk and on the limbs (the side faces of the pelvis and torso show
+# the same grid, squeezed to their depth). The images are made here, in memory, and reach MuJoCo as mjcf assets:
+# nothing is downloaded or committed.
+CELL_PX = 16  # texels per pattern cell, so that a cell 0.25 m from a 247 px lens (about 50 px) is not blurred
+MAX_TEXTURE_PX = 1024
+NOISE_SEED = 20_250_113  # with the person's name and the piece: two people in noise wear different noise
+
+
+def _cell_counts(spec: dict, scale_m: float) -> tuple[int, int]:
+    """(columns, rows) of pattern cells on one garment piece for its texture mapping (see above)."""
+    if spec["type"] == "box":
+        _, half_w, half_h = spec["size"]  # the front face: width along the person's y, height along z
+        across, along = 2.0 * half_w, 2.0 * half_h
+    else:  # a capsule: around, and along including its caps
+        radius = spec["size"][0]
+        f = spec["fromto"]
+        across = 2.0 * math.pi * radius
+        along = math.dist(f[:3], f[3:]) + 2.0 * radius
+    return max(1, round(across / scale_m)), max(1, round(along / scale_m))
+
+
+def garment_image(clothing: Clothing, rgba: tuple, cells: tuple[int, int],
+                  rng: np.random.Generator) -> npt.NDArray[np.uint8]:
+    """(H, W, 3) RGB texture of one garment piece: `cells` (columns, rows) of the pattern in the garment's colour
+    `rgba` and clothing.pattern_rgba."""
+    cols, rows = cells
+    px = max(1, min(CELL_PX, MAX_TEXTURE_PX // max(cols, rows)))
+    r, c = np.mgrid[0:rows, 0:cols]
+    if clothing.pattern == "checker":
+        mix = ((r + c) % 2).astype(np.float64)
+    elif clothing.pattern == "stripes":
+        mix = (r % 2).astype(np.float64)
+    elif clothing.pattern == "noise":
+        mix = rng.uniform(0.0, 1.0, (rows, cols))
+    else:
+        raise PeopleError(f"no texture for the pattern {clothing.pattern!r}")
+    base, other = np.asarray(rgba[:3], np.float64), np.asarray(clothing.pattern_rgba[:3], np.float64)
+    cells_rgb = base + mix[..., None] * (other - base)
+    image = np.repeat(np.repeat(cells_rgb, px, axis=0), px, axis=1)
+    return np.round(image * 255.0).astype(np.uint8)
+
+
+def _garment_material(root: mjcf.RootElement, prefix: str, spec: dict, config: PersonConfig, rgba: tuple,
+                      index: int) -> mjcf.Element:
+    """A texture and material of this person's own for one garment piece."""
+    clothing = config.clothing
+    rng = np.random.default_rng([NOISE_SEED, zlib.crc32(config.name.encode()), index])
+    image = garment_image(clothing, rgba, _cell_counts(spec, clothing.scale_m), rng)
+    ok, png = cv2.imencode(".png", image[..., ::-1])  # cv2 writes BGR
+    if not ok:
+        raise PeopleError(f"could not encode the texture of {prefix}")
+    name = f"{prefix}{SEP}{spec['piece']}"
+    texture = root.asset.add("texture", name=name, type="2d", file=mjcf.Asset(png.tobytes(), ".png"))
+    # The colours are in the texture; the material is white (alpha from the garment) so that it does not tint them.
+    return root.asset.add("material", name=name, texture=texture, texuniform="false",
+                          rgba=[1.0, 1.0, 1.0, float(rgba[3])])
+
+
+def _add_geom(body: mjcf.Element, prefix: str, spec: dict, colours: dict[str, tuple],
+              material: mjcf.Element | None = None) -> None:
     kwargs = {k: list(v) if isinstance(v, tuple) else v for k, v in spec.items() if k not in ("piece", "colour")}
-    # Kinematic and visible: group 0 like the scene, never in contact with anything.
-    body.add("geom", name=f"{prefix}{SEP}{spec['piece']}", rgba=list(colours[spec["colour"]]), group=0,
-             contype=0, conaffinity=0, **kwargs)
+    # Kinematic and visible: group 0 like the scene, never in contact with anything. A patterned piece takes its
+    # colour from its material (a geom's own rgba would override the material's).
+    look = {"material": material} if material is not None else {"rgba": list(colours[spec["colour"]])}
+    body.add("geom", name=f"{prefix}{SEP}{spec['piece']}", group=0, contype=0, conaffinity=0, **look, **kwargs)
 
 
 def _add_person(root: mjcf.RootElement, config: PersonConfig) -> None:
     fig = Figure.for_height(config.height_m)
     colours = {"skin": config.skin_rgba, "shirt": config.shirt_rgba, "trousers": config.trousers_rgba,
                "shoes": SHOE_RGBA}
+    patterned = config.clothing.pattern != "plain"
     poses = pose_parts(fig, config.start_xy_m[0], config.start_xy_m[1], math.radians(config.start_yaw_deg))
     pieces: dict[str, list[dict]] = {
         "body": fig.trunk_geoms(),
@@ -260,11 +330,16 @@ def _add_person(root: mjcf.RootElement, config: PersonConfig) -> None:
         pieces[leg] = [dict(piece="leg", type="capsule", fromto=(0, 0, 0, 0, 0, -fig.leg_length_m),
                             size=(fig.leg_radius_m,), colour="trousers"),
                        dict(piece="foot", type="box", pos=(fx, 0, fz), size=fig.foot_half_m, colour="shoes")]
+    index = 0
     for part, (pos, quat) in zip(PARTS, poses):
         name = body_name(config.name, part)
         body = root.worldbody.add("body", name=name, mocap="true", pos=list(pos), quat=list(quat))
         for spec in pieces[part]:
-            _add_geom(body, name, spec, colours)
+            material = None
+            if patterned and spec["colour"] in ("shirt", "trousers"):
+                material = _garment_material(root, name, spec, config, colours[spec["colour"]], index)
+                index += 1
+            _add_geom(body, name, spec, colours, material)
 
 
 def attach_people(configs: Sequence[PersonConfig]) -> Callable[[mjcf.RootElement], None]:

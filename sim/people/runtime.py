@@ -118,6 +118,7 @@ class _Actor:
         self.anchor = (self.x, self.y)
         self.pause_until: float | None = None
         self.carried: _Carried | None = None
+        self.tremble_phase_rad = (0.0, 0.0)  # of the palm's offset along image x and y while covering a lens
 
     # -- script ---------------------------------------------------------------------------------------------------
     @property
@@ -172,6 +173,9 @@ class _Actor:
                 self._take(self.bodies[a.body], data)
         elif isinstance(a, CoverLens):
             self.end_s = t + a.duration_s + 2.0 * a.reach_s
+            if a.tremble_mm > 0:  # drawn only for a trembling palm, so a still one leaves the stream as it was
+                self.tremble_phase_rad = (float(self.rng.uniform(0.0, 2.0 * math.pi)),
+                                          float(self.rng.uniform(0.0, 2.0 * math.pi)))
         elif isinstance(a, WaitUntil):
             self.end_s = max(t, a.t_s)
         elif isinstance(a, Loiter):
@@ -348,6 +352,13 @@ class _Actor:
         pos, xmat = self._camera(a.camera, data)
         d = a.distance_m + self.fig.palm_half_m[1]  # palm centre: its near face is distance_m from the lens
         target = (pos[0] - xmat[2] * d, pos[1] - xmat[5] * d, pos[2] - xmat[8] * d)
+        if a.tremble_mm > 0:
+            # Tremble: an offset in the lens plane (camera x = image right, camera y = image up), a deterministic
+            # function of the time into the action; the blend below brings it in and out with the palm.
+            w = 2.0 * math.pi * a.tremble_hz * (self.t - self.action_t0)
+            ex = 1e-3 * a.tremble_mm * math.sin(w + self.tremble_phase_rad[0])
+            ey = 1e-3 * a.tremble_mm * math.sin(w + self.tremble_phase_rad[1])
+            target = tuple(target[i] + xmat[3 * i] * ex + xmat[3 * i + 1] * ey for i in range(3))
         q_target = Q.mul(Q.from_matrix(xmat), _Q_CAMERA_PALM)
         rel = Q.rotate(Q.about_z(-self.yaw), (target[0] - self.x, target[1] - self.y, target[2]))
         hip_z = -min(self.fig.leg_lowest_z_m(leg_rad), self.fig.leg_lowest_z_m(-leg_rad))

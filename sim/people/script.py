@@ -106,11 +106,18 @@ class CoverLens:
     duration_s: float
     distance_m: float = 0.03  # lens to the palm's near face
     reach_s: float = 0.5
+    # A held hand is never quite still: physiological tremor is a few millimetres at about 8 to 12 Hz. With an
+    # amplitude the palm centre moves in the lens plane as (A sin(2 pi f t + a), A sin(2 pi f t + b)), the phases a, b
+    # drawn from the person's generator when the action starts (only then: a still palm draws nothing).
+    tremble_mm: float = 0.0  # peak offset along each image axis; 0 = a still palm
+    tremble_hz: float = 8.0
 
     def __post_init__(self) -> None:
         _nonnegative(self.duration_s, "CoverLens.duration_s")
         _positive(self.distance_m, "CoverLens.distance_m")
         _nonnegative(self.reach_s, "CoverLens.reach_s")
+        _nonnegative(self.tremble_mm, "CoverLens.tremble_mm")
+        _positive(self.tremble_hz, "CoverLens.tremble_hz")
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,6 +202,34 @@ def _rgba(value: object, what: str) -> None:
         raise PeopleError(f"{what} must be 4 numbers in [0, 1], got {value!r}")
 
 
+PATTERNS = ("plain", "checker", "stripes", "noise")
+Pattern = Literal["plain", "checker", "stripes", "noise"]
+PATTERN_RGBA: RGBA = (0.93, 0.91, 0.86, 1.0)  # an off-white, so that the pattern contrasts with any dark cloth
+
+
+@dataclass(frozen=True, slots=True)
+class Clothing:
+    """The pattern of a person's shirt (torso, arms) and trousers (pelvis, legs): the garment's own colour
+    (PersonConfig.shirt_rgba / trousers_rgba) and `pattern_rgba`, in cells of `scale_m`.
+
+    plain: the garment's colour alone (no texture: what every person wore before patterns existed). checker:
+    squares of scale_m. stripes: bands scale_m wide across the limbs and the trunk (edges, and corners only where
+    they meet a silhouette). noise: blocks of scale_m, each a random mix of the two colours, from a generator
+    seeded by the person's name (two people in noise wear different noise).
+    """
+
+    pattern: Pattern = "plain"
+    scale_m: float = 0.05
+    pattern_rgba: RGBA = PATTERN_RGBA
+
+    def __post_init__(self) -> None:
+        if self.pattern not in PATTERNS:
+            raise PeopleError(f"Clothing.pattern must be one of {list(PATTERNS)}, got {self.pattern!r}")
+        if not math.isfinite(self.scale_m) or not 0.005 <= self.scale_m <= 1.0:
+            raise PeopleError(f"Clothing.scale_m must be in [0.005, 1] m, got {self.scale_m!r}")
+        _rgba(self.pattern_rgba, "Clothing.pattern_rgba")
+
+
 @dataclass(frozen=True, slots=True)
 class PersonConfig:
     """One person: where they start, what they look like, and their script (played from `start_s`; they stand still
@@ -209,6 +244,7 @@ class PersonConfig:
     skin_rgba: RGBA = SKIN_RGBA
     start_s: float = 0.0
     actions: tuple[Action, ...] = ()
+    clothing: Clothing = Clothing()
 
     def __post_init__(self) -> None:
         if not NAME_PATTERN.match(self.name):
@@ -222,6 +258,8 @@ class PersonConfig:
         for field_name in ("shirt_rgba", "trousers_rgba", "skin_rgba"):
             _rgba(getattr(self, field_name), f"person {self.name!r}: {field_name}")
         _nonnegative(self.start_s, f"person {self.name!r}: start_s")
+        if not isinstance(self.clothing, Clothing):
+            raise PeopleError(f"person {self.name!r}: clothing must be a Clothing, got {self.clothing!r}")
         check_sequence(self)
 
 

@@ -13,14 +13,24 @@ from rigbench.algorithms.camera_selection import (
     FeatureLifetimeSelector,
     KeepMain,
     MostFeatures,
+    MotionEnergy,
     PolicyLoadError,
     SegmentSelection,
     Selection,
     SelectionPolicy,
+    UsesCalibration,
+    UsesOdometry,
     VelocityMapSelector,
     load_policy,
 )
-from rigbench.algorithms.types import CameraIntrinsics, Frame
+from rigbench.algorithms.types import (
+    CameraCalibration,
+    CameraIntrinsics,
+    EncoderReading,
+    Frame,
+    OdometryReading,
+    Pose2D,
+)
 
 H, W = 240, 320
 INTRINSICS = CameraIntrinsics(W, H, 247.0, 247.0, W / 2, H / 2)
@@ -56,17 +66,20 @@ POLICIES = {
     "rigbench.algorithms.camera_selection:FeatureLifetimeSelector": {"segment_s": 0.3},
     "rigbench.algorithms.camera_selection:KeepMain": {},
     "rigbench.algorithms.camera_selection:MostFeatures": {"min_features": 50},
+    "rigbench.algorithms.camera_selection:MotionEnergy": {"window_s": 0.2},
+    "rigbench.algorithms.camera_selection:VelocityMapSelector#ego": {"window_s": 0.3, "ego_compensation": True},
     f"{__name__}:PreferFront": {"preferred": "b"},
 }
 
 
 @pytest.mark.parametrize("path", sorted(POLICIES))
 def test_every_policy_follows_the_contract_with_any_camera_names(path):
-    policy = load_policy(path, POLICIES[path])
+    policy = load_policy(path.partition("#")[0], POLICIES[path])
     assert isinstance(policy, SelectionPolicy)
     cameras = ("a", "b", "c")  # neither paper's names: the code must not assume them
     images = {"a": texture(0), "b": texture(1), "c": texture(2)}
     policy.reset(cameras, "a", RATE_HZ)
+    _feed_the_hooks(policy, cameras)
     for k in range(4):
         selection = policy.step(frames_at(k, images))
         assert isinstance(selection, Selection)
@@ -75,6 +88,24 @@ def test_every_policy_follows_the_contract_with_any_camera_names(path):
         assert isinstance(selection.blocked, bool)
         assert set(selection.scores) <= set(cameras)
         assert all(isinstance(v, float) for v in selection.scores.values())
+
+
+def _feed_the_hooks(policy, cameras) -> None:
+    """What the camera-selection host does for a policy with the optional hooks (a still robot)."""
+    if isinstance(policy, UsesCalibration):
+        policy.set_calibration({c: CameraCalibration(c, INTRINSICS, np.eye(4), RATE_HZ) for c in cameras})
+    if isinstance(policy, UsesOdometry):
+        policy.observe_odometry(OdometryReading(0.0, Pose2D(0.0, 0.0, 0.0), EncoderReading(0.0, 0, 0)))
+
+
+def test_the_hooks_are_optional():
+    # the docstring's plugin has neither hook and is still a policy; the velocity map has both
+    plugin = PreferFront()
+    assert isinstance(plugin, SelectionPolicy)
+    assert not isinstance(plugin, UsesCalibration) and not isinstance(plugin, UsesOdometry)
+    assert isinstance(VelocityMapSelector(), UsesCalibration) and isinstance(VelocityMapSelector(), UsesOdometry)
+    for policy in (KeepMain(), MostFeatures(), MotionEnergy(), FeatureLifetimeSelector()):
+        assert not isinstance(policy, UsesCalibration) and not isinstance(policy, UsesOdometry)
 
 
 def test_selection_is_frozen():
@@ -133,7 +164,8 @@ def test_checking_params_calls_nothing_and_factories_must_be_marked():
     assert _Recorder.built == 0
 
 
-@pytest.mark.parametrize("policy", [VelocityMapSelector(), FeatureLifetimeSelector(), KeepMain(), MostFeatures()])
+@pytest.mark.parametrize("policy", [VelocityMapSelector(), FeatureLifetimeSelector(), KeepMain(), MostFeatures(),
+                                    MotionEnergy()])
 def test_reset_and_step_check_their_inputs(policy):
     with pytest.raises(ValueError, match="main camera"):
         policy.reset(("a", "b"), "z", RATE_HZ)
@@ -171,7 +203,7 @@ def test_most_features_switches_to_the_richest_view_when_the_main_is_poor():
 
 def test_policies_accept_rgb_frames():
     rgb = np.repeat(texture(6)[:, :, None], 3, axis=2)
-    for policy in (VelocityMapSelector(), FeatureLifetimeSelector(), MostFeatures()):
+    for policy in (VelocityMapSelector(), FeatureLifetimeSelector(), MostFeatures(), MotionEnergy()):
         policy.reset(("a",), "a", RATE_HZ)
         policy.step(frames_at(0, {"a": rgb}))
         assert policy.step(frames_at(1, {"a": rgb})).main_camera == "a"

@@ -261,3 +261,226 @@ def test_the_benchmark_streams_give_the_recorded_selections_with_and_without_thr
         assert (threaded.main_camera, threaded.blocked, threaded.scores) == (sequential.main_camera,
                                                                              sequential.blocked, sequential.scores)
         assert _debug_equal(dict(threaded.debug), dict(sequential.debug))
+
+
+# -- other sensors than the paper's (issue 13: 640 x 480 and 30 fps without retuning) --------------------------------
+def _intrinsics(width: int, height: int, fx: float) -> CameraIntrinsics:
+    return CameraIntrinsics(width, height, fx, fx, width / 2, height / 2)
+
+
+def test_sensor_params_are_the_parameters_at_the_reference_sensor():
+    params = vm.Params()
+    at_reference = vm.sensor_params(params, INTRINSICS, 18.0)
+    assert (at_reference.orb_features, at_reference.orb_levels, at_reference.v_min_px) == (500, 8, 1.0)
+    # 640 x 480 with the same field of view (fx doubles) at 30 fps: 4x the area, 2x the px per radian, and the
+    # same angular rate spread over 30 / 18 as many frames
+    vga = vm.sensor_params(params, _intrinsics(640, 480, 494.0), 30.0)
+    assert (vga.orb_features, vga.orb_levels) == (2000, 12)
+    assert vga.v_min_px == pytest.approx(1.0 * 2 * 18 / 30)
+    qqvga = vm.sensor_params(params, _intrinsics(160, 120, 123.5), 18.0)
+    assert (qqvga.orb_features, qqvga.orb_levels, qqvga.v_min_px) == (125, 4, 0.5)
+    unscaled = vm.Params(scale_to_sensor=False)
+    assert vm.sensor_params(unscaled, _intrinsics(640, 480, 494.0), 30.0) is unscaled
+
+
+def _recorded_run(ticks, **params):
+    policy = vm.VelocityMapSelector(window_s=0.25, **params)
+    policy.reset(CAMERAS, "left", 18.0)
+    return policy, [policy.step(frames) for frames in ticks]
+
+
+def _same_selections(a, b) -> bool:
+    return all((x.main_camera, x.blocked, dict(x.scores)) == (y.main_camera, y.blocked, dict(y.scores))
+               and _debug_equal(dict(x.debug), dict(y.debug)) for x, y in zip(a, b, strict=True))
+
+
+def test_scaling_changes_nothing_at_the_reference_sensor():
+    from rigbench.scenarios.families.camera_selection.bench import RATE_HZ, synthetic_streams
+
+    assert RATE_HZ == 18.0  # the benchmark streams are the reference sensor: 320 x 240, f = 247 px
+    ticks = synthetic_streams(12, seed=1)
+    _, scaled = _recorded_run(ticks)
+    _, unscaled = _recorded_run(ticks, scale_to_sensor=False)
+    assert _same_selections(scaled, unscaled)
+
+
+@pytest.mark.parametrize(("width", "height", "fx", "blur_px"), [(160, 120, 123.5, 0.75), (640, 480, 494.0, 3.0)])
+def test_a_free_view_reads_in_the_last_bin_at_any_image_size(width, height, fx, blur_px):
+    # the same kind of scene as the 320 x 240 tests (blur in proportion to the image), still
+    image = texture(np.random.default_rng(8), height, width, blur_px)
+    intrinsics = _intrinsics(width, height, fx)
+    modes = {}
+    for scale in (True, False):
+        policy = vm.VelocityMapSelector(window_s=0.1, scale_to_sensor=scale)
+        policy.reset(("a",), "a", 18.0)
+        for k in range(3):
+            last = policy.step({"a": Frame(k, k / 18.0, "a", intrinsics, image)})
+        modes[scale] = last.debug["mode_bins"]["a"]
+        assert last.debug["queues"]["a"][-1] == len(last.debug["static_px"]["a"])  # every keypoint static
+    assert modes[True] == 4
+    if width < 320:  # unscaled, ORB finds about half of a 500 cap on the small image: a free view reads bin 2
+        assert modes[False] < 4
+
+
+@pytest.mark.parametrize(
+    ("width", "height", "fx", "rate_hz", "shift_px", "static_when_scaled"),
+    [
+        # fx = 494 px at 18 fps: 1.5 px/frame is 1.5 * 18 / 494 = 0.055 rad/s, at the reference
+        # 0.055 * 247 / 18 = 0.75 px/frame, below V_min: static (V_min here 2 px/frame); unscaled it moves
+        (640, 480, 494.0, 18.0, 1.5, True),
+        # the reference camera at 9 fps: 1.5 px/frame is 0.75 px per 18 fps frame, static (V_min 2 px/frame)
+        (320, 240, 247.0, 9.0, 1.5, True),
+        # at 36 fps: 0.7 px/frame is 1.4 px per 18 fps frame, moving (V_min 0.5 px/frame); unscaled static
+        (320, 240, 247.0, 36.0, 0.7, False),
+    ],
+)
+def test_v_min_is_an_angular_rate_at_any_focal_length_and_rate(width, height, fx, rate_hz, shift_px,
+                                                               static_when_scaled):
+    canvas = texture(np.random.default_rng(9), height, width + 8, 1.5 * width / 320).astype(np.float32)
+    images = [np.ascontiguousarray(cv2.warpAffine(canvas, np.float32([[1, 0, shift_px * k], [0, 1, 0]]),
+                                                  (width, height)).astype(np.uint8)) for k in range(2)]
+    intrinsics = _intrinsics(width, height, fx)
+    static_share = {}
+    for scale in (True, False):
+        policy = vm.VelocityMapSelector(window_s=0.1, scale_to_sensor=scale)
+        policy.reset(("a",), "a", rate_hz)
+        last = [policy.step({"a": Frame(k, k / rate_hz, "a", intrinsics, images[k])}) for k in range(2)][-1]
+        total = len(last.debug["static_px"]["a"]) + len(last.debug["moving_px"]["a"])
+        static_share[scale] = last.debug["queues"]["a"][-1] / total
+    expected = {True: static_when_scaled, False: not static_when_scaled}
+    for scale, static in expected.items():
+        assert static_share[scale] >= 0.95 if static else static_share[scale] <= 0.05
+
+
+# -- ego-motion compensation (issue 13 item 5) ---------------------------------------------------------------------
+def _R_base_camera(forward_in_base) -> np.ndarray:
+    """Columns: the camera's x (right), y (down), z (optical axis) in the base frame (x forward, y left, z up)."""
+    z = np.asarray(forward_in_base, float)
+    y = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([np.cross(y, z), y, z])
+
+
+RIG = {"front": (1, 0, 0), "back": (-1, 0, 0), "left": (0, 1, 0), "right": (0, -1, 0)}
+
+
+def _calibrations():
+    from rigbench.algorithms.types import CameraCalibration
+
+    out = {}
+    for name, forward in RIG.items():
+        T = np.eye(4)
+        T[:3, :3] = _R_base_camera(forward)
+        T[:3, 3] = 0.1 * np.asarray(forward)  # mounted off the turning axis: a translation the method ignores
+        out[name] = CameraCalibration(name, INTRINSICS, T, 18.0)
+    return out
+
+
+def _odometry(stamp_s: float, theta_rad: float):
+    from rigbench.algorithms.types import EncoderReading, OdometryReading, Pose2D
+
+    return OdometryReading(stamp_s, Pose2D(0.0, 0.0, theta_rad), EncoderReading(stamp_s, 0, 0))
+
+
+def test_camera_rotation_moves_the_scene_right_when_the_robot_turns_left():
+    R = vm.camera_rotation(_R_base_camera(RIG["front"]), 0.01)
+    centre = np.array([[W / 2, H / 2]], np.float32)
+    flow = vm.rotation_flow(INTRINSICS.K, R, centre)
+    np.testing.assert_allclose(flow, [[247.0 * np.tan(0.01), 0.0]], atol=1e-4)
+    # independently: the world turns by -yaw about the base z axis, which the front camera sees as -y
+    axis_cam = _R_base_camera(RIG["front"]).T @ np.array([0.0, 0.0, 1.0])
+    R_rodrigues, _ = cv2.Rodrigues(-0.01 * axis_cam)
+    np.testing.assert_allclose(R, R_rodrigues, atol=1e-12)
+
+
+def test_yaw_is_interpolated_unwrapped_and_extrapolated():
+    track = vm.YawTrack()
+    for k, theta in enumerate([3.10, -3.13, -3.08]):  # through +pi: +0.053 then +0.05 rad per 20 ms
+        track.add(_odometry(0.02 * k, theta))
+    assert track.yaw_at(0.01) == pytest.approx(3.10 + (2 * np.pi - 6.23) / 2)
+    assert track.yaw_at(0.05) == pytest.approx(-3.08 + 2 * np.pi + 0.025)  # past the last: the last rate
+    track.forget_before(0.035)
+    assert track.stamps_s == [0.0, 0.02, 0.04]  # the two readings before 0.035 are kept
+    track.forget_before(0.045)
+    assert track.stamps_s == [0.02, 0.04]
+
+
+def _turning_rig(omega_rad_s: float, n_frames: int, rate_hz: float = 18.0):
+    """Four cameras on a base turning in place at omega (render-free): each frame is a wide planar texture seen
+    from the camera's centre, warped by K R K^-1 with R from cv2.Rodrigues about the base z axis; and the odometry
+    readings at 50 Hz (not in step with the frames, so the yaw must be interpolated)."""
+    rng = np.random.default_rng(10)
+    ticks: list[dict[str, Frame]] = [{} for _ in range(n_frames)]
+    K = INTRINSICS.K
+    K_wide = K.copy()
+    K_wide[0, 2] += W / 2  # the source is twice as wide, from the same centre: no border enters the view
+    for name, forward in RIG.items():
+        source = texture(rng, H, 2 * W)
+        axis_cam = _R_base_camera(forward).T @ np.array([0.0, 0.0, 1.0])
+        for k in range(n_frames):
+            R, _ = cv2.Rodrigues(-omega_rad_s * (k / rate_hz) * axis_cam)
+            image = cv2.warpPerspective(source, K @ R @ np.linalg.inv(K_wide), (W, H), flags=cv2.INTER_LINEAR)
+            ticks[k][name] = frame(name, k, image, rate_hz)
+    odometry = [_odometry(t, omega_rad_s * t) for t in np.arange(0.0, n_frames / rate_hz + 0.02, 0.02)]
+    return ticks, odometry
+
+
+def _run_with_odometry(policy, ticks, odometry, rate_hz=18.0):
+    policy.reset(tuple(RIG), "front", rate_hz)
+    policy.set_calibration(_calibrations())
+    selections, readings = [], list(odometry)
+    for frames in ticks:
+        stamp_s = max(f.stamp_s for f in frames.values())
+        while readings and readings[0].stamp_s <= stamp_s:  # what the host does: readings first
+            policy.observe_odometry(readings.pop(0))
+        selections.append(policy.step(frames))
+    return selections
+
+
+def test_a_pure_rotation_is_static_with_compensation_and_moving_without():
+    # 0.2 rad/s at 18 fps: 247 * 0.2 / 18 = 2.7 px/frame at the image centre, more towards the edges
+    ticks, odometry = _turning_rig(0.2, n_frames=11)
+    plain = _run_with_odometry(vm.VelocityMapSelector(window_s=0.5), ticks, odometry)
+    compensated = _run_with_odometry(vm.VelocityMapSelector(window_s=0.5, ego_compensation=True), ticks, odometry)
+    nf = plain[-1].debug["queue_len"]
+    for name in RIG:
+        assert len(plain[-1].debug["queues"][name]) == nf
+        n_keypoints = len(plain[-1].debug["static_px"][name]) + len(plain[-1].debug["moving_px"][name])
+        assert max(plain[-1].debug["queues"][name]) <= 0.05 * n_keypoints  # every view drains without
+        assert min(compensated[-1].debug["queues"][name]) >= 0.9 * n_keypoints  # and stays full with
+        assert compensated[-1].debug["ego_rotation_deg"][name] == pytest.approx(np.degrees(0.2 / 18), rel=1e-6)
+    assert plain[-1].blocked
+    assert not any(s.blocked for s in compensated)
+    assert all(s.main_camera == "front" for s in compensated)
+
+
+def test_compensation_off_ignores_the_hooks_to_the_bit():
+    from rigbench.scenarios.families.camera_selection.bench import synthetic_streams
+
+    ticks = synthetic_streams(10, seed=2)
+    odometry = [_odometry(t, 0.3 * t) for t in np.arange(0.0, 0.6, 0.02)]
+    with_hooks = _run_with_odometry(vm.VelocityMapSelector(window_s=0.25), ticks, odometry)
+    policy = vm.VelocityMapSelector(window_s=0.25)
+    policy.reset(tuple(RIG), "front", 18.0)
+    without = [policy.step(frames) for frames in ticks]
+    assert _same_selections(with_hooks, without)
+    assert "ego_rotation_deg" not in with_hooks[-1].debug
+
+
+def test_compensation_without_calibration_or_odometry_fails_at_the_first_step():
+    image = texture(np.random.default_rng(11), H, W)
+    frames = {c: frame(c, 0, image, 18.0) for c in RIG}
+    policy = vm.VelocityMapSelector(ego_compensation=True)
+    policy.reset(tuple(RIG), "front", 18.0)
+    with pytest.raises(RuntimeError, match="calibration"):
+        policy.step(frames)
+    policy.set_calibration(_calibrations())
+    with pytest.raises(RuntimeError, match="odometry"):
+        policy.step(frames)
+    policy.set_calibration({"front": _calibrations()["front"]})
+    policy.observe_odometry(_odometry(0.0, 0.0))
+    with pytest.raises(RuntimeError, match="no calibration for cameras"):
+        policy.step(frames)
+    with pytest.raises(ValueError, match="rotation of cameras"):  # the pure step() names what it lacks
+        state = vm.init(vm.Params(ego_compensation=True), tuple(RIG), "front", 18.0)
+        state, _ = vm.step(state, frames, vm.Params(ego_compensation=True))
+        vm.step(state, {c: frame(c, 1, image, 18.0) for c in RIG}, vm.Params(ego_compensation=True))

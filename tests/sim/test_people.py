@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from rigbench.sim.ground_truth import GeomClasses
-from rigbench.sim.people import (CoverLens, Fall, Loiter, People, PeopleError, PersonConfig, Pick, Place, RaiseHand, Stand,
-                        Turn, WaitUntil, Walk, attach_people, body_name)
+from rigbench.sim.people import (Clothing, CoverLens, Fall, Loiter, People, PeopleError, PersonConfig, Pick, Place,
+                                 RaiseHand, Stand, Turn, WaitUntil, Walk, attach_people, body_name)
 from rigbench.sim.cameras import CameraSpec
 from rigbench.sim.conventions import T_world_cvcamera
 from rigbench.sim.rig import RigConfig
@@ -351,3 +351,149 @@ def test_cover_lens_needs_the_near_plane_closer_than_the_palm() -> None:
     with pytest.raises(PeopleError, match="near clip plane"):
         People(world.model, world.data, [PersonConfig("alice", (1.0, 0.0), actions=(CoverLens(FRONT, 1.0),))],
                np.random.default_rng(0))
+
+
+# -- clothing: patterns as scenario data ----------------------------------------------------------------------------
+_FACING = CameraSpec("facing", width_px=160, height_px=120, fovy_deg=60.0, rate_hz=10.0, mount="world",
+                     pos_m=(0.0, 0.0, 1.0))
+
+
+def _look_at_person(clothing: Clothing | None, name: str = "alice"):
+    """(grey image, mask of the person's pixels) of one person standing 1 m in front of a camera, facing it."""
+    import cv2
+
+    kw = {} if clothing is None else {"clothing": clothing}
+    cfg = PersonConfig(name, start_xy_m=(1.0, 0.0), start_yaw_deg=180.0, **kw)
+    world = _world([cfg], cameras=(_FACING,))
+    people = People(world.model, world.data, [cfg], np.random.default_rng(0))
+    mujoco.mj_forward(world.model, world.data)
+    renderer = mujoco.Renderer(world.model, 120, 160)
+    try:
+        renderer.update_scene(world.data, camera="facing")
+        grey = cv2.cvtColor(renderer.render(), cv2.COLOR_RGB2GRAY)
+    finally:
+        renderer.close()
+    seg = _segmentation(world.model, world.data, ["facing"])["facing"]  # 64 x 48: scaled up to the image
+    ids = people.person_ids(world.model)
+    person = np.zeros_like(seg, bool)
+    person[seg >= 0] = ids[seg[seg >= 0]] == 0
+    mask = cv2.resize(person.astype(np.uint8), (160, 120), interpolation=cv2.INTER_NEAREST).astype(bool)
+    return grey, mask, world
+
+
+def _orb_in(grey: np.ndarray, mask: np.ndarray) -> int:
+    import cv2
+
+    keypoints = cv2.ORB_create(nfeatures=2000, edgeThreshold=8, patchSize=15).detect(grey, None)
+    return sum(bool(mask[int(k.pt[1]), int(k.pt[0])]) for k in keypoints)
+
+
+def _interior_gradient_energy(grey: np.ndarray, mask: np.ndarray) -> float:
+    """Mean squared Sobel gradient inside the person, away from the silhouette (the mask eroded by 4 px)."""
+    import cv2
+
+    inner = cv2.erode(mask.astype(np.uint8), np.ones((9, 9), np.uint8)).astype(bool)
+    g = grey.astype(np.float32)
+    gx, gy = cv2.Sobel(g, cv2.CV_32F, 1, 0), cv2.Sobel(g, cv2.CV_32F, 0, 1)
+    return float(np.mean((gx * gx + gy * gy)[inner]))
+
+
+def test_plain_clothing_adds_nothing_to_the_model_or_the_image() -> None:
+    default, mask, world = _look_at_person(None)
+    plain, _, plain_world = _look_at_person(Clothing())
+    bare = World.build(WorldConfig(scene="lab", robot=None, rig=None, cameras=(_FACING,)))
+    assert plain_world.model.ntex == world.model.ntex == bare.model.ntex
+    assert plain_world.model.nmat == world.model.nmat == bare.model.nmat
+    np.testing.assert_array_equal(default, plain)
+    assert mask.mean() > 0.1  # the person is in view
+
+
+def test_patterned_clothing_is_full_of_corners_where_plain_has_few() -> None:
+    plain, mask, _ = _look_at_person(Clothing())
+    plain_orb, plain_energy = _orb_in(plain, mask), _interior_gradient_energy(plain, mask)
+    for pattern in ("checker", "stripes", "noise"):
+        grey, mask_p, _ = _look_at_person(Clothing(pattern, scale_m=0.05))
+        np.testing.assert_array_equal(mask_p, mask)  # same place, same silhouette: only the surface differs
+        # A plain garment is one shaded colour inside its outline; a pattern puts an edge every 5 cm (8 px at 1 m).
+        assert _interior_gradient_energy(grey, mask) > 5.0 * plain_energy + 100.0, pattern
+        if pattern != "stripes":  # stripes have edges; corners only where they meet the outline
+            assert _orb_in(grey, mask) > 2.0 * plain_orb + 20, pattern
+
+
+def test_each_person_wears_their_own_textures() -> None:
+    noise = Clothing("noise", scale_m=0.05)
+    cfgs = [PersonConfig("alice", start_xy_m=(1.0, -0.6), clothing=noise),
+            PersonConfig("bob", start_xy_m=(1.2, 0.6), clothing=noise),
+            PersonConfig("carol", start_xy_m=(1.4, 0.0))]
+    model = _world(cfgs).model
+    torso = {n: model.geom(f"{body_name(n, 'body')}.torso").id for n in ("alice", "bob", "carol")}
+    mats = {n: int(model.geom_matid[g]) for n, g in torso.items()}
+    assert mats["alice"] >= 0 and mats["bob"] >= 0 and mats["alice"] != mats["bob"]
+    assert mats["carol"] == -1  # plain: coloured by its rgba as before
+    np.testing.assert_allclose(model.geom_rgba[torso["carol"]], cfgs[2].shirt_rgba)
+
+    def texels(n: str) -> np.ndarray:
+        tex = int(model.mat_texid[mats[n]][mujoco.mjtTextureRole.mjTEXROLE_RGB])
+        adr, size = int(model.tex_adr[tex]), int(model.tex_width[tex] * model.tex_height[tex] * model.tex_nchannel[tex])
+        return model.tex_data[adr:adr + size]
+
+    a, b = texels("alice"), texels("bob")
+    assert a.shape == b.shape and not np.array_equal(a, b)  # the noise is seeded by the name
+    with pytest.raises(PeopleError, match="pattern"):
+        Clothing("tartan")  # type: ignore[arg-type]
+    with pytest.raises(PeopleError, match="scale_m"):
+        Clothing("checker", scale_m=0.0)
+
+
+def test_scenario_clothing_and_tremble_reach_the_person() -> None:
+    from rigbench.scenarios.build import people_configs
+    from rigbench.scenarios.spec import PATTERN_RGB, SHIRT_RGB, TROUSERS_RGB, ScenarioSpec
+    from rigbench.sim.people.script import PATTERN_RGBA, SHIRT_RGBA, TROUSERS_RGBA
+
+    # The file format repeats the simulator's default colours (so that loading a file needs no simulator).
+    assert (SHIRT_RGB, TROUSERS_RGB, PATTERN_RGB) == (SHIRT_RGBA[:3], TROUSERS_RGBA[:3], PATTERN_RGBA[:3])
+    spec = ScenarioSpec.model_validate({
+        "name": "t", "duration_s": 1.0, "world": {"scene": "lab"},
+        "people": {"persons": [
+            {"name": "a", "start": [1.0, 0.0],
+             "clothing": {"pattern": "checker", "scale_m": 0.04, "shirt_rgb": [0.5, 0.1, 0.1]},
+             "actions": [{"do": "cover_lens", "camera": "front", "duration_s": 1.0, "tremble_mm": 2.0}]},
+            {"name": "b", "start": [1.0, 1.0]}]}})
+    a, b = people_configs(spec, 0, {"front/left": FRONT})
+    assert a.clothing == Clothing("checker", 0.04, PATTERN_RGBA) and a.shirt_rgba == (0.5, 0.1, 0.1, 1.0)
+    assert a.trousers_rgba == TROUSERS_RGBA
+    assert a.actions[0] == CoverLens(FRONT, 1.0, tremble_mm=2.0, tremble_hz=8.0)
+    assert b == PersonConfig("b", start_xy_m=(1.0, 1.0))  # nothing said: today's plain person
+
+
+# -- a trembling palm -----------------------------------------------------------------------------------------------
+def _palm_in_camera(tremble_mm: float) -> np.ndarray:
+    """(N, 3) palm centre in the front camera's frame (MuJoCo's: x right, y up, -z forward) at every physics step
+    of one second in the middle of covering."""
+    cfg = PersonConfig("alice", start_xy_m=(0.55, 0.075), start_yaw_deg=180.0,
+                       actions=(CoverLens(FRONT, duration_s=3.0, reach_s=0.2, tremble_mm=tremble_mm),))
+    world = _robot_world([cfg])
+    people = People(world.model, world.data, [cfg], np.random.default_rng(3))
+    cid, hand = world.model.camera(FRONT).id, world.model.body(body_name("alice", "hand")).id
+    _run(world, people, 1.0)
+    out = []
+
+    def record(_t: float) -> None:
+        mujoco.mj_kinematics(world.model, world.data)
+        R = world.data.cam_xmat[cid].reshape(3, 3)
+        out.append(R.T @ (world.data.xpos[hand] - world.data.cam_xpos[cid]))
+
+    _run(world, people, 2.0, every=record)
+    return np.array(out)
+
+
+def test_a_trembling_palm_moves_by_its_amplitude_at_its_frequency_and_a_still_one_not_at_all() -> None:
+    still = _palm_in_camera(0.0)
+    assert np.ptp(still, axis=0).max() < 1e-9
+    shaking = _palm_in_camera(2.0)
+    for axis in (0, 1):  # image right and up: each peaks at the amplitude
+        assert np.abs(shaking[:, axis] - still[0, axis]).max() == pytest.approx(0.002, abs=1e-4)
+        # 8 Hz over one second: 16 zero crossings (give or take the ends)
+        crossings = np.count_nonzero(np.diff(np.sign(shaking[:, axis] - still[0, axis])) != 0)
+        assert 15 <= crossings <= 17
+    np.testing.assert_allclose(shaking[:, 2], still[:, 2], atol=1e-9)  # in the lens plane: the distance is kept

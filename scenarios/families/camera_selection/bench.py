@@ -9,6 +9,9 @@ keypoints. Both methods run once one camera after another (the default) and once
 
 The `*_ms_per_image` entries split one camera's work into its parts, timed one after another on the first
 `parts_ticks` ticks after the first: what bounds each method's time per 4-camera frame (4 images).
+
+The localiser the switch serves (algorithms/localisation) is timed on one camera with depth (`depth_streams`), beside
+Open3D's dense RGB-D odometry on the same frames.
 """
 
 from __future__ import annotations
@@ -22,12 +25,14 @@ import numpy as np
 from rigbench.algorithms.camera_selection import (
     FeatureLifetimeSelector,
     MostFeatures,
+    MotionEnergy,
     SelectionPolicy,
     VelocityMapSelector,
 )
 from rigbench.algorithms.camera_selection import feature_lifetime as fl
 from rigbench.algorithms.camera_selection import velocity_map as vm
-from rigbench.algorithms.types import CameraIntrinsics, Frame
+from rigbench.algorithms.localisation import FrameToFrameVo
+from rigbench.algorithms.types import CameraCalibration, CameraIntrinsics, Frame
 
 WIDTH_PX, HEIGHT_PX = 320, 240
 RATE_HZ = 18.0  # paper 000's Guidance rate
@@ -135,6 +140,61 @@ def velocity_map_parts(ticks: Sequence[Mapping[str, Frame]], cameras: Sequence[s
     return {"velocity_map_orb_ms_per_image": _median_ms(detect_s), "velocity_map_lk_ms_per_image": _median_ms(flow_s)}
 
 
+def depth_streams(frames: int, seed: int, depth_m: float = 2.0) -> tuple[CameraCalibration, list[Frame]]:
+    """A front camera facing a textured wall `depth_m` away while the base slides sideways 16 mm per frame
+    (2 px/frame at f = 247 px): grey frames with depth, for the localiser's visual odometry."""
+    rng = np.random.default_rng(seed)
+    intrinsics = CameraIntrinsics(WIDTH_PX, HEIGHT_PX, 247.0, 247.0, WIDTH_PX / 2, HEIGHT_PX / 2)
+    T_base_camera = np.array([[0.0, 0.0, 1.0, 0.2], [-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.3], [0, 0, 0, 1]])
+    calibration = CameraCalibration("front", intrinsics, T_base_camera, RATE_HZ)
+    shift_px = 2.0
+    noise = rng.random((HEIGHT_PX, WIDTH_PX + int(shift_px * frames) + 2), dtype=np.float32)
+    canvas = cv2.normalize(cv2.GaussianBlur(noise, (0, 0), 2.0), None, 0, 255, cv2.NORM_MINMAX)
+    depth = np.full((HEIGHT_PX, WIDTH_PX), depth_m, np.float32)
+    out = []
+    for k in range(frames):
+        view = cv2.warpAffine(canvas, np.float32([[1, 0, shift_px * k], [0, 1, 0]]), (WIDTH_PX, HEIGHT_PX))
+        view += rng.normal(0.0, NOISE_SIGMA_GREY, view.shape).astype(np.float32)
+        out.append(Frame(k, k / RATE_HZ, "front", intrinsics, np.clip(view, 0, 255).astype(np.uint8), depth.copy()))
+    return calibration, out
+
+
+def localiser_parts(frames: int, seed: int) -> dict[str, float]:
+    """Median milliseconds per frame of the localiser's visual odometry (sparse LK + PnP RANSAC), beside Open3D's
+    dense RGB-D odometry (the library's own frame-to-frame method) on the same frames."""
+    import open3d as o3d
+
+    calibration, stream = depth_streams(frames, seed)
+    vo = FrameToFrameVo()
+    vo.reset(calibration)
+    vo.step(stream[0])
+    sparse_s = []
+    for frame in stream[1:]:
+        start = time.perf_counter()
+        vo.step(frame)
+        sparse_s.append(time.perf_counter() - start)
+    k = calibration.intrinsics
+    intr = o3d.camera.PinholeCameraIntrinsic(k.width_px, k.height_px, k.fx_px, k.fy_px, k.cx_px, k.cy_px)
+
+    def rgbd(frame: Frame) -> o3d.geometry.RGBDImage:
+        return o3d.geometry.RGBDImage.create_from_color_and_depth(
+            o3d.geometry.Image(np.ascontiguousarray(frame.image)), o3d.geometry.Image(frame.depth_m.copy()),
+            depth_scale=1.0, depth_trunc=8.0, convert_rgb_to_intensity=True)
+
+    dense_s = []
+    previous = rgbd(stream[0])
+    jacobian, option = o3d.pipelines.odometry.RGBDOdometryJacobianFromHybridTerm(), o3d.pipelines.odometry.OdometryOption()
+    for frame in stream[1:]:
+        start = time.perf_counter()
+        current = rgbd(frame)
+        o3d.pipelines.odometry.compute_rgbd_odometry(previous, current, intr, np.eye(4), jacobian, option)
+        dense_s.append(time.perf_counter() - start)
+        previous = current
+    sparse, dense = _median_ms(sparse_s), _median_ms(dense_s)
+    return {"localiser_vo_ms_per_frame": sparse, "localiser_open3d_rgbd_odometry_ms_per_frame": dense,
+            "localiser_open3d_over_vo": dense / sparse}
+
+
 def bench_algorithms(frames: int = 60, seed: int = 0, parts_ticks: int = 10) -> dict[str, float]:
     """Milliseconds per 4-camera frame of each camera-selection method, side by side with the naive flow."""
     if frames < 2:
@@ -165,6 +225,8 @@ def bench_algorithms(frames: int = 60, seed: int = 0, parts_ticks: int = 10) -> 
         f"feature_lifetime_{len(cameras)}_threads_ms_per_frame": lifetime_threads,
         **feature_lifetime_parts(parts, cameras, template),
         "most_features_ms_per_frame": naive_count,
+        "motion_energy_ms_per_frame": ms_per_frame(MotionEnergy(), ticks, cameras),
+        **localiser_parts(min(frames, 30), seed),
     }
 
 

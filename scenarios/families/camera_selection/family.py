@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from rigbench.scenarios.families.base import Family, Host, RecordViews, Scorer, TruthRequest
+from rigbench.scenarios.families.camera_selection.localiser_metrics import localiser_metric_defs
 from rigbench.scenarios.families.camera_selection.metrics import SWITCH_METRICS
 from rigbench.scenarios.families.camera_selection.metrics_select import SELECT_METRICS
 from rigbench.scenarios.families.camera_selection.task import SECTIONS, validate
@@ -56,7 +57,7 @@ def _bench_algorithms(frames: int = 60) -> dict:
 
 FAMILY = Family(
     name="camera_selection",
-    scorers={"camera_switch": SWITCH_METRICS, "camera_select": SELECT_METRICS},
+    scorers={"camera_switch": SWITCH_METRICS + localiser_metric_defs(), "camera_select": SELECT_METRICS},
     make_scorer=_scorer,
     sections=SECTIONS,
     validate=validate,

@@ -29,6 +29,15 @@ sim.conventions) COUNTS when all of:
       its depth and K, moved by the camera's true relative motion T_next_now = inv(T_world_camera_next) @
       T_world_camera_now (the static world does not move, so this is the whole motion), and re-projected;
       motion = |(u', v') - (u, v)| in pixels. A point that ends up behind the next camera (z' <= 0) is not slow.
+      With `discount_rotation` (the camera-switch scorer's default, `oracle.discount_rotation`), the part of that
+      motion the camera's rotation alone explains is taken off first: motion = |(u', v') - (u_R, v_R)|, where
+      (u_R, v_R) is where the rotation alone (no translation: the infinite homography K R K^-1) moves the pixel.
+      What remains is the parallax of the translation. Why: a rotation moves every pixel alike, whatever the
+      depth, and a localiser predicts it from its gyro or wheels; it does not make one view worse than another
+      for staying localised. Without the discount a robot turning at 0.07 rad/s (1 px/frame at f = 247 px,
+      18 fps) drives every view's score to about 0, and the oracle could no longer say that an occluded view is
+      worse than a free one while turning. The translation's parallax (the lateral views of a driving robot) is
+      kept: it is what paper 000's V_min rejects.
 
     fraction                 = counted pixels / grid pixels            (the oracle's per-frame score)
     textured_static_fraction = pixels meeting (a)-(c) / grid pixels    (what a still camera would score)
@@ -40,8 +49,10 @@ below V_min; the oracle counts textured static pixels with true motion below V_m
 noise and no flow errors. A still camera scores its textured static fraction; the lateral views of a robot
 driving forward lose nearly everything; front and back views keep the pixels near the focus of expansion.
 
-The oracle's best camera at a frame is the camera with the highest mean `fraction` over the same window as the
-method (NF = round(rate_hz * window_s) frames, `WindowedOracle`); ties go to the earlier camera in rig order.
+The oracle's best camera at a frame is the camera with the highest mean `fraction` over the scenario's oracle window
+(`oracle.window_s`, default 2 s: NF = round(rate_hz * window_s) frames, `WindowedOracle`; never the method's own
+window); ties go to the earlier camera in rig order. metrics.py turns the per-frame scores into "should switch"
+(a deficient main view), regret and the hand-overs.
 """
 
 
@@ -66,6 +77,7 @@ SOBEL_APERTURE_PX = 3
 class LocalisationParams:
     stride_px: int = 4  # grid step in pixels, both axes
     min_gradient_grey_per_px: float = 3.0  # g_min of criterion (b), see the module docstring
+    discount_rotation: bool = False  # criterion (d) on the translation's parallax only, see the module docstring
 
     def __post_init__(self) -> None:
         if self.stride_px < 1:
@@ -115,6 +127,7 @@ def true_image_motion_px(
     depth_m: npt.ArrayLike,
     K: npt.NDArray[np.float64],
     T_next_now: npt.NDArray[np.float64],
+    discount_rotation: bool = False,
 ) -> npt.NDArray[np.float64]:
     """Image motion of static points seen at (u, v) with z-depth `depth_m`, for the camera motion T_next_now.
 
@@ -123,8 +136,10 @@ def true_image_motion_px(
       depth_m: (N,) z-depth along the optical axis, metres, > 0.
       K: (3, 3) intrinsics.
       T_next_now: (4, 4) from `relative_motion`.
+      discount_rotation: measure from where the rotation alone moves each pixel (criterion (d) of the module
+        docstring), not from the pixel itself.
     Returns:
-      (N,) float64 |(u', v') - (u, v)| in px; +inf where the point is behind the next camera.
+      (N,) float64 |(u', v') - (u, v)| in px (or from (u_R, v_R)); +inf where the point is behind the next camera.
     """
     u = np.asarray(u_px, np.float64)
     v = np.asarray(v_px, np.float64)
@@ -135,8 +150,14 @@ def true_image_motion_px(
     with np.errstate(divide="ignore", invalid="ignore"):
         u_next = fx * p_next[0] / p_next[2] + cx
         v_next = fy * p_next[1] / p_next[2] + cy
-        motion = np.hypot(u_next - u, v_next - v)
-    return np.where(p_next[2] > 0, motion, np.inf)
+        if discount_rotation:
+            p_rot = T_next_now[:3, :3] @ p_now  # the same point moved by the rotation alone
+            u_from, v_from = fx * p_rot[0] / p_rot[2] + cx, fy * p_rot[1] / p_rot[2] + cy
+            ahead = (p_next[2] > 0) & (p_rot[2] > 0)
+        else:
+            u_from, v_from, ahead = u, v, p_next[2] > 0
+        motion = np.hypot(u_next - u_from, v_next - v_from)
+    return np.where(ahead, motion, np.inf)
 
 
 def localisation_score(
@@ -171,7 +192,7 @@ def localisation_score(
     if n_candidate == 0:
         return LocalisationScore(0.0, 0.0, float("nan"))
     motion = true_image_motion_px(cols[candidate] + 0.5, rows[candidate] + 0.5, z[candidate], K,
-                                  relative_motion(T_world_camera_now, T_world_camera_next))
+                                  relative_motion(T_world_camera_now, T_world_camera_next), params.discount_rotation)
     slow = int(np.count_nonzero(motion < v_min_px))
     finite = motion[np.isfinite(motion)]
     return LocalisationScore(

@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from rigbench.scenarios.atomic import write_bytes
-from rigbench.scenarios.families.camera_selection.metrics import SwitchTimeline, occlusion_onset_s
+from rigbench.scenarios.families.camera_selection.metrics import SwitchParams, SwitchTimeline, handovers
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -87,12 +87,11 @@ def plot_histograms_over_time(
     return _save(fig, path)
 
 
-def plot_selection_timeline(timeline: SwitchTimeline, path: Path | str,
-                            onset_dynamic_fraction: float = 0.5) -> Path:
-    """The method's main camera and the oracle's best over time (stairs), true static fractions below.
+def plot_selection_timeline(timeline: SwitchTimeline, path: Path | str, params: SwitchParams = SwitchParams()) -> Path:
+    """The method's main camera and the oracle's best over time (stairs), the oracle's scores below.
 
-    The occlusion onset (as `switch_metrics` defines it) is a dashed vertical line; frames the method judged
-    blocked are shaded.
+    The onset of each owed hand-over (as `switch_metrics` defines it) is a dotted vertical line; frames the method
+    judged blocked are shaded.
     """
     cameras = timeline.cameras
     index = {name: i for i, name in enumerate(cameras)}
@@ -100,7 +99,7 @@ def plot_selection_timeline(timeline: SwitchTimeline, path: Path | str,
     fig = _figure(8.0, 5.0)
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(1.0, 1.2))
     top.step(t, [index[name] for name in timeline.main_camera], where="post", linewidth=2.0, label="method main")
-    oracle_best = [index[r[0]] if r else np.nan for r in timeline.oracle_ranking]
+    oracle_best = [index[name] for name in timeline.trailing_best(params.window_s)]
     top.step(t, oracle_best, where="post", linestyle="--", linewidth=1.5, label="oracle best")
     top.set_yticks(range(len(cameras)), cameras)
     top.set_ylim(-0.5, len(cameras) - 0.5)
@@ -110,12 +109,12 @@ def plot_selection_timeline(timeline: SwitchTimeline, path: Path | str,
         top.fill_between(t, -0.5, len(cameras) - 0.5, where=blocked, step="post", color="grey", alpha=0.25,
                          label="blocked (method)")
     for name in cameras:
-        bottom.plot(t, timeline.static_fraction[name], label=name)
-    bottom.set_ylim(0.0, 1.0)
-    bottom.set_ylabel("static fraction (truth)")
+        bottom.plot(t, timeline.oracle_score[name], label=name)
+    bottom.set_ylim(bottom=0.0)
+    bottom.set_ylabel("oracle score")
     bottom.set_xlabel("time (s)")
-    onset = occlusion_onset_s(timeline, onset_dynamic_fraction)
-    if onset is not None:
+    for h in handovers(timeline, params):
+        onset = t[h.onset_frame]
         for ax in (top, bottom):
             ax.axvline(onset, color="red", linestyle=":", linewidth=1.5)
         top.annotate("onset", (onset, len(cameras) - 0.5), color="red", fontsize=8, va="top", ha="left")

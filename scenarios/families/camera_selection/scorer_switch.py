@@ -2,9 +2,9 @@
 
 At every tick where the selection cameras were captured, the scorer records what the method decided and what ground
 truth says: each camera's localisation score (oracle_localisation.py: visible, textured, static world whose true image
-motion stays below V_min), averaged by a WindowedOracle over the method's own time window, and each camera's
-visibility. `finish` turns the series into the metrics of metrics.py and writes the timeline
-(CSV) and the paper's plots next to metrics.json.
+motion stays below V_min) and each camera's visibility. `finish` turns the series into the metrics of metrics.py
+(deficient views, hand-overs, regret, over the scenario's oracle window) and writes the timeline (CSV) and the
+paper's plots next to metrics.json.
 """
 
 from __future__ import annotations
@@ -19,13 +19,19 @@ from rigbench.algorithms.camera_selection import Selection
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.context import RunContext
-from rigbench.scenarios.families.camera_selection.metrics import SwitchTimeline, switch_metrics
+from rigbench.scenarios.families.camera_selection.localiser_eval import LocaliserTracks
+from rigbench.scenarios.families.camera_selection.metrics import SwitchTimeline, oracle_follow, switch_metrics
 from rigbench.scenarios.families.camera_selection.oracle_localisation import (
     LocalisationParams,
     WindowedOracle,
     localisation_score,
 )
-from rigbench.scenarios.families.camera_selection.task import selection_cameras, selection_rate_hz, window_s
+from rigbench.scenarios.families.camera_selection.task import (
+    selection_cameras,
+    selection_rate_hz,
+    switch_params,
+    window_s,
+)
 from rigbench.sim.ground_truth import Truth
 
 
@@ -36,16 +42,22 @@ class CameraSwitchScorer:
         self.cameras = selection_cameras(spec)
         self.initial_main = ctx.resolve_camera(spec.selection.main_camera)
         self.window_frames = ctx.frames_per_window(selection_rate_hz(spec), window_s(spec))
+        # The live "oracle best" series of the recording; the metrics recompute the same windows from the scores.
         self.oracle = WindowedOracle(self.cameras, self.window_frames)
+        self.params = switch_params(spec)
+        # The localiser the switch serves (paper 000's purpose: stay localised), on three camera sequences of the
+        # same run: the method's main camera, the initial main kept, and the oracle follower's (metrics.oracle_follow,
+        # advanced online here from the per-frame scores). Only with a robot: the localiser fuses its wheels.
+        self.localiser = LocaliserTracks(ctx.calibration) if spec.world.robot is not None else None
+        self._oracle_main = self.initial_main
         self.K = {c: ctx.calibration[c].intrinsics.K for c in self.cameras}
-        self._params = LocalisationParams(stride_px=spec.oracle.stride_px)
+        self._params = LocalisationParams(stride_px=spec.oracle.stride_px, discount_rotation=spec.oracle.discount_rotation)
         self._T_prev: dict[str, np.ndarray] = {}
         self._main = self.initial_main
         self.stamps_s: list[float] = []
         self.main_after: list[str] = []
         self.blocked: list[bool] = []
         self.ranking: list[tuple[str, ...]] = []
-        self.ranking_excl_main: list[tuple[str, ...]] = []
         self.static_fraction: dict[str, list[float]] = {c: [] for c in self.cameras}
         self.dynamic_fraction: dict[str, list[float]] = {c: [] for c in self.cameras}
         self.oracle_score: dict[str, list[float]] = {c: [] for c in self.cameras}
@@ -54,6 +66,8 @@ class CameraSwitchScorer:
 
     def observe(self, obs: Observation, truth: Truth, selection: Selection | None = None) -> dict[str, float]:
         if selection is None:
+            if self.localiser is not None:  # wheel readings between frames
+                self.localiser.observe(obs, {}, truth.T_world_base)
             return {}
         scores = {}
         for c in self.cameras:
@@ -64,9 +78,13 @@ class CameraSwitchScorer:
                                            T_now, T_prev, self.spec.oracle.v_min_px, self._params).fraction
             self._T_prev[c] = T_now
         self.oracle.push(selection.stamp_s, scores)
+        self._oracle_main = oracle_follow({c: (v,) for c, v in scores.items()}, self.cameras, self._oracle_main,
+                                          self.params)[0]
+        if self.localiser is not None:
+            self.localiser.observe(obs, {"method": selection.main_camera, "keep_main": self.initial_main,
+                                         "oracle": self._oracle_main}, truth.T_world_base)
         self.stamps_s.append(selection.stamp_s)
         self.ranking.append(self.oracle.ranking())
-        self.ranking_excl_main.append(self.oracle.ranking(exclude=(self._main,)))
         self.main_after.append(selection.main_camera)
         self.blocked.append(bool(selection.blocked))
         for c in self.cameras:
@@ -90,7 +108,7 @@ class CameraSwitchScorer:
     def timeline(self) -> SwitchTimeline:
         return SwitchTimeline(
             stamps_s=np.asarray(self.stamps_s), main_camera=tuple(self.main_after), blocked=np.asarray(self.blocked),
-            oracle_ranking=tuple(self.ranking), oracle_ranking_excl_main=tuple(self.ranking_excl_main),
+            oracle_score={c: np.asarray(v) for c, v in self.oracle_score.items()},
             static_fraction={c: np.asarray(v) for c, v in self.static_fraction.items()},
             dynamic_fraction={c: np.asarray(v) for c, v in self.dynamic_fraction.items()},
             initial_main=self.initial_main, cameras=self.cameras)
@@ -98,16 +116,14 @@ class CameraSwitchScorer:
     def finish(self, out_dir: Path | None = None) -> dict[str, float]:
         if len(self.stamps_s) < 2:
             raise RuntimeError("the camera-switch scorer saw fewer than two selection ticks")
-        o = self.spec.oracle
         timeline = self.timeline()
-        metrics = switch_metrics(timeline, onset_dynamic_fraction=o.onset_dynamic_fraction,
-                                 lost_static_fraction=o.lost_static_fraction, false_window_s=o.false_window_s)
-        metrics["switches"] = float(sum(a != b for a, b in zip(self.main_after[:-1], self.main_after[1:]))
-                                    + (self.main_after[0] != self.initial_main))
-        # Which camera the oracle would take at the end of the run (the stop variant reports it beside the method's).
-        metrics["oracle_best_index"] = float(self.cameras.index(self.ranking_excl_main[-1][0]))
+        metrics = switch_metrics(timeline, self.params)
+        if self.localiser is not None:
+            metrics.update(self.localiser.metrics())
         if out_dir is not None:
             self._write_outputs(Path(out_dir), timeline)
+            if self.localiser is not None:
+                self.localiser.write_tum(Path(out_dir))
         return metrics
 
     def _write_outputs(self, out_dir: Path, timeline: SwitchTimeline) -> None:
@@ -115,18 +131,19 @@ class CameraSwitchScorer:
 
         buf = io.StringIO()
         writer = csv.writer(buf)
-        writer.writerow(["stamp_s", "main_camera", "oracle_best", "oracle_best_excl_main", "blocked"]
+        oracle_follows = oracle_follow(self.oracle_score, self.cameras, self.initial_main, self.params)
+        writer.writerow(["stamp_s", "main_camera", "oracle_best", "oracle_follow", "blocked"]
                         + [f"static_fraction/{c}" for c in self.cameras]
                         + [f"dynamic_fraction/{c}" for c in self.cameras]
                         + [f"oracle_score/{c}" for c in self.cameras])
         for i, t in enumerate(self.stamps_s):
-            writer.writerow([f"{t:.4f}", self.main_after[i], self.ranking[i][0], self.ranking_excl_main[i][0],
+            writer.writerow([f"{t:.4f}", self.main_after[i], self.ranking[i][0], oracle_follows[i],
                              int(self.blocked[i])]
                             + [f"{self.static_fraction[c][i]:.4f}" for c in self.cameras]
                             + [f"{self.dynamic_fraction[c][i]:.4f}" for c in self.cameras]
                             + [f"{self.oracle_score[c][i]:.5f}" for c in self.cameras])
         write_bytes(out_dir / "timeline.csv", buf.getvalue().encode())
-        plots.plot_selection_timeline(timeline, out_dir / "selection_timeline.png")
+        plots.plot_selection_timeline(timeline, out_dir / "selection_timeline.png", self.params)
         if self.hist_stamps_s:
             switch_stamps = [t for t, a, b in zip(self.stamps_s[1:], self.main_after[:-1], self.main_after[1:])
                              if a != b]

@@ -8,15 +8,18 @@ Everything here is light (pydantic, no simulator): the loader validates with it 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from rigbench.scenarios.cameras import camera_rates, resolve_camera
 from rigbench.scenarios.errors import ScenarioError
 from rigbench.scenarios.families.base import LoadOptions, Section
-from rigbench.scenarios.spec import Float, Int, ScenarioSpec
+from rigbench.scenarios.spec import Bool, Float, Int, ScenarioSpec
 from rigbench.sim.assets import scenes_dir
+
+if TYPE_CHECKING:
+    from rigbench.scenarios.families.camera_selection.metrics import SwitchParams
 
 DEFAULT_WINDOW_S = 2.0
 
@@ -25,6 +28,7 @@ SELECTION_METHODS = {
     "feature_lifetime": "rigbench.algorithms.camera_selection:FeatureLifetimeSelector",  # paper 001
     "keep_main": "rigbench.algorithms.camera_selection:KeepMain",
     "most_features": "rigbench.algorithms.camera_selection:MostFeatures",
+    "motion_energy": "rigbench.algorithms.camera_selection:MotionEnergy",
 }
 
 
@@ -47,15 +51,26 @@ class SelectionSpec(_Strict):
 
 
 class OracleSpec(_Strict):
-    """How ground truth ranks the cameras (oracle_localisation.py and oracle_segments.py have the definitions)."""
+    """How ground truth ranks the cameras (oracle_localisation.py, metrics.py and oracle_segments.py define it).
+
+    The oracle's windows are the scenario's, never the method's: a method with a longer window must not be judged by
+    a slower oracle."""
 
     v_min_px: Float = Field(1.0, gt=0, le=100, description="px/frame: true image motion below this counts as static")
-    window_s: Float | None = Field(None, gt=0, le=600, description="default: the method's window_s, else 2 s")
+    window_s: Float = Field(DEFAULT_WINDOW_S, gt=0, le=600, description="camera_switch: the oracle's averaging "
+                            "window (chose_oracle_* look back over it, oracle_regret forward)")
     stride_px: Int = Field(4, ge=1, le=32)
-    onset_dynamic_fraction: Float = Field(0.5, gt=0, le=1)
-    lost_static_fraction: Float = Field(0.3, gt=0, le=1)
+    discount_rotation: Bool = Field(True, description="camera_switch: judge image motion without the part the "
+                                    "camera's rotation explains (oracle_localisation.py says why)")
+    best_margin: Float = Field(0.05, ge=0, lt=1, description="camera_switch: a camera within this relative margin "
+                               "of the oracle's best counts as the best (chose_oracle_best)")
+    deficit_ratio: Float = Field(0.5, gt=0, le=1, description="camera_switch: a view is deficient below this "
+                                 "fraction of the best other view's score ...")
+    deficit_min: Float = Field(0.02, ge=0, le=1, description="camera_switch: ... and at least this far below it")
+    min_occlusion_s: Float = Field(1.0, gt=0, le=600, description="camera_switch: a deficiency this long owes a "
+                                   "hand-over; a shorter one is transient")
     false_window_s: Float = Field(2.0, gt=0, le=600)
-    segment_s: Float | None = Field(None, gt=0, le=600, description="camera_select: default the method's segment_s, else 2 s")
+    segment_s: Float = Field(DEFAULT_WINDOW_S, gt=0, le=600, description="camera_select: the oracle's segment")
     min_speed_px: Float = Field(2.0, ge=0, le=1000, description="camera_select: objects faster than this count as moving")
     objects: tuple[str, ...] = ("ball", "green_box")
     template_object: str | None = "target_brick"
@@ -92,18 +107,22 @@ def method_params(spec: ScenarioSpec) -> dict[str, Any]:
 
 
 def window_s(spec: ScenarioSpec) -> float:
-    """The time window the oracle averages over: the scenario's, else the method's own, else 2 s."""
-    if spec.oracle.window_s is not None:
-        return spec.oracle.window_s
-    params = spec.selection.params if spec.selection is not None else {}
-    return float(params.get("window_s", DEFAULT_WINDOW_S))
+    """The time window the camera-switch oracle averages over: the scenario's (default 2 s)."""
+    return spec.oracle.window_s
 
 
 def segment_s(spec: ScenarioSpec) -> float:
-    if spec.oracle.segment_s is not None:
-        return spec.oracle.segment_s
-    params = spec.selection.params if spec.selection is not None else {}
-    return float(params.get("segment_s", DEFAULT_WINDOW_S))
+    """The camera-select oracle's segment: the scenario's (default 2 s)."""
+    return spec.oracle.segment_s
+
+
+def switch_params(spec: ScenarioSpec) -> SwitchParams:
+    """The switching metrics' margins and windows, from the scenario's oracle section."""
+    from rigbench.scenarios.families.camera_selection.metrics import SwitchParams
+
+    o = spec.oracle
+    return SwitchParams(window_s=o.window_s, best_margin=o.best_margin, deficit_ratio=o.deficit_ratio,
+                        deficit_min=o.deficit_min, min_occlusion_s=o.min_occlusion_s, false_window_s=o.false_window_s)
 
 
 def validate(spec: ScenarioSpec, file: str, options: LoadOptions = LoadOptions()) -> None:

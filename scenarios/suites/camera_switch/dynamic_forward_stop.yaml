@@ -15,9 +15,16 @@ world:
 rig:
   units: [front, back, left, right]
   rate_hz: 18
-  depth_model: ideal
-  depth_units: []
+  # Depth for the localiser the switch serves (visual odometry on the main view, fused with the wheels): the real
+  # Guidance streams at most two depth images at once, and a real robot would switch its depth streams with the
+  # main camera; the simulation lifts the limit explicitly instead. The selection methods use grey images only.
+  depth_model: noisy
+  depth_units: [front, back, left, right]
+  max_depth_streams: 4
   ultrasonic: false
+# Wheels with 1 % opposite scale errors (a heading drift of about 0.05 rad per metre driven): what the visual
+# odometry of a good view must correct.
+odometry: {scale_error_left: 0.01, scale_error_right: -0.01, slip_sigma: 0.02}
 motion:
   kind: velocity
   v_m_s: 0.3

@@ -1,7 +1,7 @@
 """End to end on a short, small `camera_switch/static_block`: rendered frames -> method -> oracle -> metrics.
 
-At 160 x 120 the ORB cap is scaled with the image area (500 -> 125), so the velocity map's fixed histogram range
-keeps the meaning it has at 320 x 240. A person walks up and blocks the front camera at about 5.5 s; the method
+At 160 x 120 the velocity map scales its ORB cap with the image area itself (500 at 320 x 240 -> 125), so its
+fixed histogram range keeps the meaning it has at 320 x 240. A person walks up and blocks the front camera at about 5.5 s; the method
 must switch to the camera the oracle ranks best of the others, and a trivial policy that always keeps the front
 camera must score worse than both papers' methods.
 """
@@ -22,7 +22,7 @@ from rigbench.scenarios.runner import run
 
 SMALL = ["rig.width_px=160", "rig.height_px=120", "rig.focal_px=123.5", "duration_s=10"]
 METHODS = {
-    "velocity_map": ["selection.method=velocity_map", "selection.params={orb_features: 125}"],
+    "velocity_map": ["selection.method=velocity_map"],
     "feature_lifetime": ["selection.method=feature_lifetime"],
     "keep_main": ["selection.method=algorithms.camera_selection:KeepMain"],  # by import path, as a user's own
 }
@@ -49,7 +49,8 @@ def test_the_velocity_map_switches_to_the_oracles_camera(runs) -> None:
     assert 1.0 <= m["switch_latency_s"] <= 3.0
     rows = list(csv.DictReader((folder / "timeline.csv").open()))
     switch = next(r for r in rows if r["main_camera"] != "front/left")
-    assert switch["main_camera"] == switch["oracle_best_excl_main"]
+    assert m["switched_to_index"] == m["oracle_best_index"] and m["oracle_regret"] <= 0.05
+    assert float(switch["oracle_score/front/left"]) < 0.5 * float(switch[f"oracle_score/{switch['main_camera']}"])
     assert float(switch["dynamic_fraction/front/left"]) > 0.5  # the front view really is covered then
     for png in ("histograms.png", "selection_timeline.png"):
         assert (folder / png).stat().st_size > 5_000

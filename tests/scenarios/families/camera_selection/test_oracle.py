@@ -134,6 +134,32 @@ def test_forward_drive_keeps_the_centre_and_a_lateral_view_loses_everything() ->
     np.testing.assert_allclose(side.mean_motion_px, F_PX * 0.1 / 3.0, rtol=1e-9)
 
 
+def test_a_pure_rotation_is_discounted_and_its_parallax_free_motion_is_zero() -> None:
+    # A yaw of 0.02 rad about the camera's own y axis moves every pixel by about f * 0.02 = 1 px, at any depth.
+    c, s_ = math.cos(0.02), math.sin(0.02)
+    R_yaw = np.array([[c, 0.0, s_], [0.0, 1.0, 0.0], [-s_, 0.0, c]])
+    depth = np.random.default_rng(3).uniform(1.0, 5.0, (H, W))
+    image, static = noise_image(4), np.ones((H, W), bool)
+    plain = localisation_score(depth, static, image, K, pose(), pose(R_yaw), v_min_px=0.9)
+    discounted = localisation_score(depth, static, image, K, pose(), pose(R_yaw), v_min_px=0.9,
+                                    params=LocalisationParams(discount_rotation=True))
+    assert plain.fraction == 0.0 and plain.mean_motion_px > 0.9
+    assert discounted.fraction == discounted.textured_static_fraction == 1.0
+    assert discounted.mean_motion_px == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_discount_keeps_the_translations_parallax() -> None:
+    # The same sideways step as above plus a rotation: with the discount, the motion is the translation's f t / z.
+    c, s_ = math.cos(0.05), math.sin(0.05)
+    R_yaw = np.array([[c, 0.0, s_], [0.0, 1.0, 0.0], [-s_, 0.0, c]])
+    T_next_now = pose(R_yaw, (0.03, 0.0, 0.0))  # rotate, then step 3 cm along x in the next camera's frame
+    u, v = np.array([W / 2 + 0.5]), np.array([H / 2 + 0.5])
+    for z in (1.0, 2.5):
+        motion = true_image_motion_px(u, v, [z], K, T_next_now, discount_rotation=True)
+        rotated = R_yaw @ np.array([(u[0] - K[0, 2]) / F_PX * z, (v[0] - K[1, 2]) / F_PX * z, z])
+        np.testing.assert_allclose(motion, F_PX * 0.03 / rotated[2], rtol=1e-9)
+
+
 def test_points_that_end_behind_the_next_camera_never_count() -> None:
     motion = true_image_motion_px([W / 2], [H / 2], [0.5], K, relative_motion(pose(), pose(t=(0.0, 0.0, 1.0))))
     assert motion[0] == np.inf

@@ -46,10 +46,10 @@ def _timeline(switch_at: int, n: int = 50) -> SwitchTimeline:
     dynamic = {name: np.zeros(n) for name in CAMERAS}
     dynamic["front"][15:] = 0.8
     static = {name: np.linspace(0.2, 0.8, n) for name in CAMERAS}
+    scores = {name: np.full(n, 0.2) for name in CAMERAS}
+    scores["front"][15:] = 0.0
     return SwitchTimeline(
-        stamps_s=np.arange(n) / 10.0, main_camera=main, blocked=np.arange(n) >= 18,
-        oracle_ranking=(("back", "left", "front", "right"),) * n,
-        oracle_ranking_excl_main=(("back", "left", "right"),) * n,
+        stamps_s=np.arange(n) / 10.0, main_camera=main, blocked=np.arange(n) >= 18, oracle_score=scores,
         static_fraction=static, dynamic_fraction=dynamic, initial_main="front", cameras=CAMERAS)
 
 

@@ -39,7 +39,8 @@ def _with(base: dict, **changes) -> dict:
 
 @pytest.mark.parametrize("base, changes, field, words", [
     (STATIC, {"selection__main_camera": "top"}, "selection.main_camera", "not one of"),
-    (STATIC, {"rig__units": ["back", "left", "right"]}, "selection.main_camera", "not one of"),
+    (STATIC, {"rig__units": ["back", "left", "right"], "rig__depth_units": ["back"]}, "selection.main_camera",
+     "not one of"),
     (STATIC, {"selection__method": "no_such_method"}, "selection.method", "registered methods"),
     (STATIC, {"selection__method": "mypkg.nowhere:Policy"}, "selection.method", "cannot import"),
     (STATIC, {"selection__params": {"window_s": 0.01}}, "selection.params.window_s", "shorter than one frame"),

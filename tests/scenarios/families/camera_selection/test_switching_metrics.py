@@ -5,118 +5,173 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rigbench.scenarios.families.camera_selection.metrics import SWITCH_METRIC_NAMES, SwitchTimeline, switch_metrics
+from rigbench.scenarios.families.camera_selection.metrics import (
+    SWITCH_METRIC_NAMES,
+    SwitchParams,
+    SwitchTimeline,
+    deficient,
+    oracle_follow,
+    switch_metrics,
+)
 from rigbench.scenarios.families.camera_selection.metrics_select import segment_agreement
 
 CAMERAS = ("front", "right", "back", "left")
 RATE_HZ = 10.0
 N = 100  # 10 s: stamps 0.0, 0.1, ..., 9.9
 STAMPS = np.arange(N) / RATE_HZ
+# A standing robot's views: back is the richest, then front and left, then right.
+SCORES = {"front": 0.2, "right": 0.1, "back": 0.3, "left": 0.2}
 
 
 def frame_at(t_s: float) -> int:
     return int(round(t_s * RATE_HZ))
 
 
-def timeline(*, switches: dict[float, str] | None = None, occluded_from_s: float | None = None,
-             occluded_until_s: float = 1e9, excl_at_switch: tuple[str, ...] = ("back", "left", "right"),
-             static: dict[str, np.ndarray] | None = None) -> SwitchTimeline:
-    """Front is the initial main camera; `switches` maps a stamp to the camera chosen from that frame on."""
+def timeline(*, switches: dict[float, str] | None = None, blocks: dict[str, tuple[float, float]] | None = None,
+             scores: dict[str, float] | None = None) -> SwitchTimeline:
+    """Front is the initial main camera; `switches` maps a stamp to the camera chosen from that frame on; `blocks`
+    maps a camera to the [from, until) interval where its oracle score is 0."""
     main = ["front"] * N
     for t_s, camera in sorted((switches or {}).items()):
         main[frame_at(t_s):] = [camera] * (N - frame_at(t_s))
-    dynamic = {name: np.zeros(N) for name in CAMERAS}
-    if occluded_from_s is not None:
-        covered = (STAMPS >= occluded_from_s - 1e-9) & (STAMPS < occluded_until_s - 1e-9)
-        dynamic["front"][covered] = 0.8
-    previous = ["front", *main[:-1]]
-    oracle = [("back", "left", "front", "right")] * N
-    excl = [tuple(c for c in oracle[k] if c != previous[k]) for k in range(N)]
-    for t_s in (switches or {}):
-        excl[frame_at(t_s)] = excl_at_switch
-    if static is None:
-        static = {name: np.full(N, 0.6) for name in CAMERAS}
-    return SwitchTimeline(
-        stamps_s=STAMPS, main_camera=tuple(main), blocked=np.zeros(N, bool), oracle_ranking=tuple(oracle),
-        oracle_ranking_excl_main=tuple(excl), static_fraction=static, dynamic_fraction=dynamic,
-        initial_main="front", cameras=CAMERAS,
-    )
+    series = {name: np.full(N, value) for name, value in (scores or SCORES).items()}
+    for name, (start_s, end_s) in (blocks or {}).items():
+        series[name][frame_at(start_s):frame_at(end_s)] = 0.0
+    flat = {name: np.zeros(N) for name in CAMERAS}
+    return SwitchTimeline(stamps_s=STAMPS, main_camera=tuple(main), blocked=np.zeros(N, bool), oracle_score=series,
+                          static_fraction=flat, dynamic_fraction=flat, initial_main="front", cameras=CAMERAS)
 
 
 def test_a_switch_to_the_oracles_best_after_the_onset() -> None:
-    metrics = switch_metrics(timeline(occluded_from_s=3.0, switches={4.5: "back"}))
+    metrics = switch_metrics(timeline(blocks={"front": (3.0, 10.0)}, switches={4.5: "back"}))
     assert set(metrics) == SWITCH_METRIC_NAMES
     assert metrics["occluded"] == 1.0 and metrics["occlusion_onset_s"] == pytest.approx(3.0)
-    assert metrics["switched"] == 1.0
-    assert metrics["switch_latency_s"] == pytest.approx(1.5, abs=1e-9)
-    assert metrics["chose_oracle_best"] == 1.0 and metrics["chose_oracle_top2"] == 1.0
-    assert metrics["switched_to_index"] == 2.0  # back, in rig order
+    assert metrics["switched"] == 1.0 and metrics["switch_latency_s"] == pytest.approx(1.5, abs=1e-9)
+    assert metrics["chose_oracle_best"] == metrics["chose_oracle_best_strict"] == metrics["chose_oracle_top2"] == 1.0
+    assert metrics["oracle_regret"] == 0.0
+    assert metrics["switched_to_index"] == metrics["oracle_best_index"] == 2.0  # back, in rig order
     assert metrics["switches"] == 1.0 and metrics["false_switches"] == 0.0
-    # oracle's unexcluded best is back: agree from 4.5 s on
-    assert metrics["oracle_agreement"] == pytest.approx((N - frame_at(4.5)) / N)
+    assert metrics["handovers_owed"] == metrics["handovers_made"] == 1.0 and metrics["second_switch_latency_s"] == 0
+    # lost from the onset until the switch: 15 frames of 1.5 s, of 7 s of occlusion
+    assert metrics["lost_fraction"] == pytest.approx(15 / N)
+    assert metrics["lost_s"] == pytest.approx(1.5) and metrics["lost_per_occluded_s"] == pytest.approx(1.5 / 7.0)
 
 
-def test_a_switch_to_the_oracles_second_best_is_top2_only() -> None:
-    metrics = switch_metrics(timeline(occluded_from_s=3.0, switches={4.0: "left"}))
-    assert metrics["chose_oracle_best"] == 0.0 and metrics["chose_oracle_top2"] == 1.0
-    assert metrics["switched_to_index"] == 3.0
-    third = switch_metrics(timeline(occluded_from_s=3.0, switches={4.0: "right"}))
-    assert third["chose_oracle_best"] == 0.0 and third["chose_oracle_top2"] == 0.0
+def test_a_near_tie_counts_as_the_best_but_not_strictly() -> None:
+    # The case of the turned lab: left scores 0.234 against back's 0.243, 4 % apart.
+    scores = {"front": 0.2, "right": 0.1, "back": 0.243, "left": 0.234}
+    metrics = switch_metrics(timeline(blocks={"front": (3.0, 10.0)}, switches={4.5: "left"}, scores=scores))
+    assert metrics["chose_oracle_best"] == 1.0 and metrics["chose_oracle_best_strict"] == 0.0
+    assert metrics["chose_oracle_top2"] == 1.0
+    assert metrics["oracle_regret"] == pytest.approx((0.243 - 0.234) / 0.243)
+    assert metrics["oracle_best_index"] == 2.0 and metrics["switched_to_index"] == 3.0
+    strict = switch_metrics(timeline(blocks={"front": (3.0, 10.0)}, switches={4.5: "left"}, scores=scores),
+                            SwitchParams(best_margin=0.0))
+    assert strict["chose_oracle_best"] == 0.0
 
 
-def test_a_switch_before_any_occlusion_is_a_false_switch() -> None:
+def test_a_switch_to_a_poor_view_is_neither_best_nor_top2_and_regrets() -> None:
+    metrics = switch_metrics(timeline(blocks={"front": (3.0, 10.0)}, switches={4.0: "right"}))
+    assert metrics["chose_oracle_best"] == metrics["chose_oracle_top2"] == 0.0
+    assert metrics["oracle_regret"] == pytest.approx((0.3 - 0.1) / 0.3)
+    second = switch_metrics(timeline(blocks={"front": (3.0, 10.0)}, switches={4.0: "left"}))
+    assert second["chose_oracle_best"] == 0.0 and second["chose_oracle_top2"] == 1.0
+
+
+def test_the_best_excludes_the_view_left_and_regret_looks_forward() -> None:
+    # Back is blocked too from 5 s: at the switch (4 s) back was the best; in the 2 s after it loses.
+    metrics = switch_metrics(timeline(blocks={"front": (3.0, 10.0), "back": (5.0, 10.0)}, switches={4.0: "back"}))
+    assert metrics["chose_oracle_best_strict"] == 1.0
+    # forward window [4, 6]: 21 frames, back scores 0.3 on 10 of them, left 0.2 on all
+    assert metrics["oracle_regret"] == pytest.approx((0.2 - 0.3 * 10 / 21) / 0.2)
+
+
+def test_a_switch_without_any_occlusion_is_false() -> None:
     metrics = switch_metrics(timeline(switches={2.0: "back"}))
-    assert metrics["occluded"] == 0.0 and metrics["occlusion_onset_s"] == -1.0
-    assert metrics["switched"] == 0.0 and metrics["switch_latency_s"] == 0.0 and metrics["switched_to_index"] == -1.0
+    assert metrics["occluded"] == 0.0 and metrics["occlusion_onset_s"] == -1.0 and metrics["handovers_owed"] == 0
+    assert metrics["switched"] == 0.0 and metrics["switch_latency_s"] == 0.0 and metrics["switched_to_index"] == -1
     assert metrics["false_switches"] == 1.0 and metrics["switches"] == 1.0
+    assert metrics["oracle_regret"] == 0.0  # back is the best of all: the false switch lost nothing
+    worse = switch_metrics(timeline(switches={2.0: "right"}))
+    assert worse["oracle_regret"] == pytest.approx((0.3 - 0.1) / 0.3)
 
 
-def test_an_early_switch_is_false_and_the_switch_is_the_first_change_after_onset() -> None:
-    # front -> back at 1 s (nothing covers front: false), back -> front at 2 s (back never covered: false),
-    # front -> left at 5 s, 2 s after front was covered: the switch, and not false.
-    metrics = switch_metrics(timeline(occluded_from_s=3.0, switches={1.0: "back", 2.0: "front", 5.0: "left"}))
-    assert metrics["switches"] == 3.0 and metrics["false_switches"] == 2.0
-    assert metrics["switch_latency_s"] == pytest.approx(2.0, abs=1e-9) and metrics["switched_to_index"] == 3.0
+def test_a_transient_deficiency_owes_nothing_and_a_switch_during_it_is_false() -> None:
+    metrics = switch_metrics(timeline(blocks={"front": (3.0, 3.8)}, switches={3.4: "back"}))
+    assert metrics["occluded"] == 0.0 and metrics["handovers_owed"] == 0.0
+    assert metrics["false_switches"] == 1.0
+    kept = switch_metrics(timeline(blocks={"front": (3.0, 3.8)}))
+    assert kept["occluded"] == 0.0 and kept["false_switches"] == 0.0 and kept["switches"] == 0.0
+    # a shorter persistence makes the same crossing an occlusion
+    assert switch_metrics(timeline(blocks={"front": (3.0, 3.8)}), SwitchParams(min_occlusion_s=0.5))["occluded"] == 1
 
 
 def test_the_false_switch_window_looks_back_false_window_s() -> None:
-    # Front was covered from 3.0 s until 3.5 s; the switch away from it comes at 6.0 s.
-    tl = timeline(occluded_from_s=3.0, occluded_until_s=3.5, switches={6.0: "back"})
-    assert switch_metrics(tl, false_window_s=2.0)["false_switches"] == 1.0  # [4.0, 6.0]: clear all along
-    assert switch_metrics(tl, false_window_s=2.6)["false_switches"] == 0.0  # [3.4, 6.0]: covered at 3.4
-    assert switch_metrics(tl)["switch_latency_s"] == pytest.approx(3.0, abs=1e-9)  # still the first change
+    # Front was occluded from 3.0 s until 4.5 s; the switch away from it comes at 6.5 s.
+    tl = timeline(blocks={"front": (3.0, 4.5)}, switches={6.5: "back"})
+    assert switch_metrics(tl, SwitchParams(false_window_s=1.5))["false_switches"] == 1.0  # [5.0, 6.5]: clear
+    assert switch_metrics(tl, SwitchParams(false_window_s=2.2))["false_switches"] == 0.0  # reaches 4.4
 
 
-def test_no_switch_after_an_occlusion_charges_the_remaining_time() -> None:
-    metrics = switch_metrics(timeline(occluded_from_s=3.0))
-    assert metrics["switched"] == 0.0 and metrics["switches"] == 0.0
-    assert metrics["switch_latency_s"] == pytest.approx(STAMPS[-1] - 3.0, abs=1e-9)  # 6.9 s
-    assert metrics["chose_oracle_best"] == 0.0 and metrics["chose_oracle_top2"] == 0.0
+def test_no_switch_after_an_occlusion_charges_the_remaining_time_and_full_regret() -> None:
+    metrics = switch_metrics(timeline(blocks={"front": (3.0, 10.0)}))
+    assert metrics["switched"] == 0.0 and metrics["switches"] == 0.0 and metrics["handovers_made"] == 0.0
+    assert metrics["switch_latency_s"] == pytest.approx(STAMPS[-1] - 3.0, abs=1e-9)
+    assert metrics["oracle_regret"] == 1.0 and metrics["oracle_best_index"] == 2.0
+    assert metrics["lost_fraction"] == pytest.approx(0.7) and metrics["lost_per_occluded_s"] == pytest.approx(1.0)
     assert metrics["oracle_agreement"] == 0.0  # the oracle always preferred back
 
 
-def test_lost_fraction_counts_frames_without_the_usable_view_that_existed() -> None:
-    static = {name: np.full(N, 0.6) for name in CAMERAS}
-    static["front"][10:30] = 0.1  # 20 frames lost on the main view while others see 0.6
-    static["front"][50:60] = 0.1
-    for name in ("right", "back", "left"):
-        static[name][50:60] = 0.2  # 10 frames where no view is usable: not lost by the method's fault
-    metrics = switch_metrics(timeline(static=static))
-    assert metrics["lost_fraction"] == pytest.approx(20 / N)
-    assert switch_metrics(timeline(static=static), lost_static_fraction=0.05)["lost_fraction"] == 0.0
+def test_a_second_occlusion_of_the_new_main_view_owes_a_second_handover() -> None:
+    tl = timeline(blocks={"front": (2.0, 10.0), "back": (6.0, 10.0)}, switches={4.0: "back", 7.0: "left"})
+    metrics = switch_metrics(tl)
+    assert metrics["handovers_owed"] == metrics["handovers_made"] == 2.0
+    assert metrics["switch_latency_s"] == pytest.approx(2.0) and metrics["second_switch_latency_s"] == pytest.approx(1.0)
+    assert metrics["false_switches"] == 0.0
+    stuck = switch_metrics(timeline(blocks={"front": (2.0, 10.0), "back": (6.0, 10.0)}, switches={4.0: "back"}))
+    assert stuck["handovers_owed"] == 2.0 and stuck["handovers_made"] == 1.0
+    assert stuck["second_switch_latency_s"] == pytest.approx(STAMPS[-1] - 6.0)
+
+
+def test_views_that_all_lose_together_owe_nothing() -> None:
+    # Turning in place: every view's score collapses at once; none is worse than another by the margin.
+    tl = timeline(blocks={name: (3.0, 10.0) for name in CAMERAS})
+    assert not deficient(tl)[:, frame_at(3.0):].any()
+    metrics = switch_metrics(tl)
+    assert metrics["occluded"] == 0.0 and metrics["lost_fraction"] == 0.0
+
+
+def test_a_view_that_is_poorer_but_within_the_margins_is_not_deficient() -> None:
+    # front (0.2) against back (0.3): above half the best other; right (0.1) is not above half of 0.3.
+    flags = deficient(timeline())
+    assert not flags[CAMERAS.index("front")].any() and flags[CAMERAS.index("right")].all()
+    # with scores this small, the absolute margin decides: 0.01 against 0.025 is deficient by ratio, not by 0.02
+    tiny = deficient(timeline(scores={"front": 0.01, "right": 0.0, "back": 0.025, "left": 0.0}))
+    assert not tiny[CAMERAS.index("front")].any()
+
+
+def test_the_oracle_follower_leaves_a_deficient_view_at_once() -> None:
+    tl = timeline(blocks={"front": (3.0, 10.0), "back": (6.0, 10.0)})
+    follow = oracle_follow(tl.oracle_score, CAMERAS, "front")
+    assert follow[:frame_at(3.0)] == ["front"] * frame_at(3.0)
+    assert follow[frame_at(3.0):frame_at(6.0)] == ["back"] * (frame_at(6.0) - frame_at(3.0))
+    assert follow[frame_at(6.0)] == "left"  # the best other once back is blocked (left 0.2 over front 0)
 
 
 def test_inconsistent_series_are_rejected() -> None:
     tl = timeline()
     with pytest.raises(ValueError, match="entries"):
-        SwitchTimeline(STAMPS, tl.main_camera[:-1], tl.blocked, tl.oracle_ranking, tl.oracle_ranking_excl_main,
-                       tl.static_fraction, tl.dynamic_fraction, "front", CAMERAS)
+        SwitchTimeline(STAMPS, tl.main_camera[:-1], tl.blocked, tl.oracle_score, tl.static_fraction,
+                       tl.dynamic_fraction, "front", CAMERAS)
     with pytest.raises(ValueError, match="among"):
-        SwitchTimeline(STAMPS, tl.main_camera, tl.blocked, tl.oracle_ranking, tl.oracle_ranking_excl_main,
-                       tl.static_fraction, tl.dynamic_fraction, "down", CAMERAS)
+        SwitchTimeline(STAMPS, tl.main_camera, tl.blocked, tl.oracle_score, tl.static_fraction,
+                       tl.dynamic_fraction, "down", CAMERAS)
     with pytest.raises(ValueError, match="increasing"):
-        SwitchTimeline(STAMPS[::-1], tl.main_camera, tl.blocked, tl.oracle_ranking, tl.oracle_ranking_excl_main,
-                       tl.static_fraction, tl.dynamic_fraction, "front", CAMERAS)
+        SwitchTimeline(STAMPS[::-1], tl.main_camera, tl.blocked, tl.oracle_score, tl.static_fraction,
+                       tl.dynamic_fraction, "front", CAMERAS)
+    with pytest.raises(ValueError, match="lacks"):
+        SwitchTimeline(STAMPS, tl.main_camera, tl.blocked, {"front": tl.oracle_score["front"]}, tl.static_fraction,
+                       tl.dynamic_fraction, "front", CAMERAS)
 
 
 def test_segment_agreement_reproduces_the_papers_counts() -> None:
