@@ -3,9 +3,10 @@
 Per camera, at every frame:
   1. SIFT keypoints and descriptors (cv2.SIFT_create; all features, as the paper does not cap them).
   2. Matching to the previous frame of the same camera with FLANN and Lowe's ratio test (0.7; the paper only
-     says it filters by descriptor distance). The paper uses FLANN's K-means tree; the KD-tree forest
-     (algorithm=1, trees=5, checks=50) is the default here and `flann_index="kmeans"` gives the paper's. Both are
-     approximate; a previous feature matched by several current ones keeps only the closest, so tracks never fork.
+     says it filters by descriptor distance). The index is FLANN's K-means tree, as in the paper ("the K-Means
+     tree of the FLANN feature matching package"); `flann_index="kdtree"` gives a randomised KD-tree forest
+     instead (trees=5). Both are approximate; a previous feature matched by several current ones keeps only the
+     closest, so tracks never fork. See "FLANN parameters" below for the values and why.
   3. Label propagation: a matched feature inherits its match's label and age + 1; an unmatched feature gets a
      new label and age 0. Age counts the frames a feature has been followed, so a feature seen in frames 0..4 of
      a steady sequence has ages 0, 1, 2, 3, 4. The paper creates the label when an unmatched feature is first
@@ -14,9 +15,23 @@ Per camera, at every frame:
   5. A feature is stable for tracking when age > min_lifetime_frames (2) and speed > min_speed_px (2 px/frame):
      long-lived and moving, so neither background clutter (static), nor noise (new and slow), nor a spurious
      match (new and fast). The frame's tracking count is the number of stable features.
+     `lifetime_speed_filter=False` is the ablation without both filters: a feature counts when it is matched to
+     the previous frame (age > 0), which is the paper's starting point before it adds the filter ("the number of
+     features matched between frames is considered. However, many of the features belong to background clutter").
   6. Identification count = number of template features found in the frame (FLANN + ratio test, one frame
      feature per template feature at most). The paper found RANSAC unnecessary; `ransac=True` counts
      homography inliers instead.
+
+FLANN parameters. The paper names the K-means tree but none of its parameters, so the tree is built with FLANN's
+own defaults (branching 32, iterations 11: `flann_branching`, `flann_iterations`), the package as it ships.
+Two of FLANN's k-means parameters cannot be chosen through OpenCV 5's Python binding: `centers_init`
+(an int in the parameter dict fails FLANN's cast to its enum, so the build raises) stays FLANN's default, random
+centres; `cb_index` is accepted but never read (any value, even a string, builds the same tree and gives the same
+neighbours), so it is not a parameter here. Both indexes are searched with the same `flann_checks` (50), so a
+comparison of the two is one of the index structure at an equal search budget. On the benchmark's SIFT frames
+(scenarios/families/camera_selection/bench.py, one 320 x 240 frame of about 1,500 features against the next),
+checks 50 found both exact nearest neighbours (what the ratio test needs) for 91 % of the queries with the k-means
+tree and 58 % with the KD-tree forest (the first neighbour: 99 % and 95 %).
 
 Segments: the ticks are cut into segments of round(rate_hz * segment_s) ticks (2 s in the paper); a view's
 score for a segment is the mean of its per-frame counts over the segment's frames. Rankings are by score, best
@@ -80,14 +95,18 @@ class Params:
     min_speed_px: float = 2.0  # stable when speed > this, px/frame
     ratio: float = 0.7  # Lowe's ratio test: best distance < ratio * second best
     sift_features: int = 0  # SIFT features per frame; 0 = all (the paper's choice)
-    flann_index: FlannIndex = "kdtree"
-    flann_trees: int = 5
-    flann_checks: int = 50
+    flann_index: FlannIndex = "kmeans"  # the paper's K-means tree; "kdtree": randomised KD-tree forest
+    flann_branching: int = 32  # kmeans: children per node (FLANN's default; the paper gives none)
+    flann_iterations: int = 11  # kmeans: k-means iterations per node (FLANN's default); -1 = until convergence
+    flann_trees: int = 5  # kdtree: trees in the forest
+    flann_checks: int = 50  # candidates a query examines, both indexes (the same budget: a fair comparison)
     flann_seed: int = 0  # OpenCV RNG seed set before each FLANN index build (determinism)
     template: npt.NDArray[np.uint8] | None = None  # (H, W) grey or (H, W, 3) RGB image of the object of interest
     ransac: bool = False  # identification counts RANSAC homography inliers instead of ratio-test matches
     ransac_reproj_px: float = 3.0
     mode: Mode = "tracking"  # which score picks the main camera in `FeatureLifetimeSelector`
+    # False: the ablation without the lifetime and speed filter (every feature matched to the previous frame counts)
+    lifetime_speed_filter: bool = True
 
     def __post_init__(self) -> None:
         if not self.segment_s > 0:
@@ -96,6 +115,16 @@ class Params:
             raise ValueError(f"ratio must be in (0, 1], got {self.ratio}")
         if self.flann_index not in ("kdtree", "kmeans"):
             raise ValueError(f"flann_index must be 'kdtree' or 'kmeans', got {self.flann_index!r}")
+        for name, low in (("flann_branching", 2), ("flann_trees", 1), ("flann_checks", 1)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+        iterations = self.flann_iterations
+        if isinstance(iterations, bool) or not isinstance(iterations, int) or not (iterations == -1 or iterations > 0):
+            raise ValueError(f"flann_iterations must be a positive integer or -1 (until convergence), "
+                             f"got {iterations!r}")
+        if not isinstance(self.lifetime_speed_filter, bool):
+            raise ValueError(f"lifetime_speed_filter must be true or false, got {self.lifetime_speed_filter!r}")
         if self.mode not in ("tracking", "identification"):
             raise ValueError(f"mode must be 'tracking' or 'identification', got {self.mode!r}")
         if self.mode == "identification" and self.template is None:
@@ -128,7 +157,12 @@ class Features:
     index: Index | None = field(default=None, repr=False)
 
     def stable(self, params: Params) -> npt.NDArray[np.bool_]:
-        """(N,) lifetime > min_lifetime_frames and speed > min_speed_px (NaN speeds compare False)."""
+        """(N,) lifetime > min_lifetime_frames and speed > min_speed_px (NaN speeds compare False).
+
+        Without the filter (params.lifetime_speed_filter False): every feature matched to the previous frame.
+        """
+        if not params.lifetime_speed_filter:
+            return self.ages_frames > 0
         with np.errstate(invalid="ignore"):
             return (self.ages_frames > params.min_lifetime_frames) & (self.speeds_px > params.min_speed_px)
 
@@ -178,21 +212,25 @@ def detect(grey: npt.NDArray[np.uint8], sift: cv2.SIFT) -> tuple[npt.NDArray[np.
             descriptors.astype(np.float32, copy=False))
 
 
+def index_params(params: Params) -> dict[str, int]:
+    """FLANN's index parameters (OpenCV 5 exports no FLANN_INDEX_* constants: the ids are spelled out)."""
+    if params.flann_index == "kdtree":
+        return {"algorithm": _FLANN_KDTREE, "trees": params.flann_trees}
+    # centers_init and cb_index cannot be set through OpenCV's binding (module docstring): FLANN's defaults
+    return {"algorithm": _FLANN_KMEANS, "branching": params.flann_branching, "iterations": params.flann_iterations}
+
+
 def index_key(params: Params) -> tuple[Any, ...]:
     """What a FLANN index depends on besides the descriptors."""
-    return params.flann_index, params.flann_trees, params.flann_seed
+    return tuple(sorted(index_params(params).items())), params.flann_seed
 
 
 def build_index(train: npt.NDArray[np.float32], params: Params) -> Index | None:
     """A FLANN index over `train`, built once per frame; None with fewer than two descriptors (no ratio test)."""
     if len(train) < 2:
         return None
-    if params.flann_index == "kdtree":
-        index = {"algorithm": _FLANN_KDTREE, "trees": params.flann_trees}
-    else:
-        index = {"algorithm": _FLANN_KMEANS, "branching": 32, "iterations": 11}  # FLANN defaults
     cv2.setRNGSeed(params.flann_seed)  # FLANN's random trees and centres draw from this (per-thread) RNG
-    return Index(cv2.flann_Index(train, index), index_key(params))
+    return Index(cv2.flann_Index(train, index_params(params)), index_key(params))
 
 
 def _usable(index: Index | None, train: npt.NDArray[np.float32], params: Params) -> Index | None:

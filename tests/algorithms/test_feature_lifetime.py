@@ -191,7 +191,7 @@ def _fresh_matcher_matches(query: np.ndarray, train: np.ndarray, params: fl.Para
     if params.flann_index == "kdtree":
         index = {"algorithm": 1, "trees": params.flann_trees}
     else:
-        index = {"algorithm": 2, "branching": 32, "iterations": 11}
+        index = {"algorithm": 2, "branching": params.flann_branching, "iterations": params.flann_iterations}
     cv2.setRNGSeed(params.flann_seed)
     matcher = cv2.FlannBasedMatcher(index, {"checks": params.flann_checks})
     best: dict[int, tuple[float, int]] = {}
@@ -226,15 +226,17 @@ def test_ratio_matches_equal_a_fresh_matcher_per_call_in_the_same_order():
             for got in (fl.ratio_matches(query, train, params, index), fl.ratio_matches(query, train, params)):
                 np.testing.assert_array_equal(got[0], expected[0])
                 np.testing.assert_array_equal(got[1], expected[1])
-    # an index built with other parameters is not taken for this one
-    kmeans = fl.Params(flann_index="kmeans")
-    got = fl.ratio_matches(queries[0], train, kmeans, fl.build_index(train, fl.Params()))
-    np.testing.assert_array_equal(got[1], _fresh_matcher_matches(queries[0], train, kmeans)[1])
+    # an index built with other parameters is not taken for this one (another index, or another branching)
+    for other, wanted in ((fl.Params(flann_index="kdtree"), fl.Params(flann_index="kmeans")),
+                          (fl.Params(), fl.Params(flann_branching=16))):
+        got = fl.ratio_matches(queries[0], train, wanted, fl.build_index(train, other))
+        np.testing.assert_array_equal(got[1], _fresh_matcher_matches(queries[0], train, wanted)[1])
 
 
 # The first 6 ticks of bench.synthetic_streams(8, seed=0) (front still, back 0.5, left 3, right 6 px/frame) with
-# the benchmark's template, 3-tick segments: per tick the main camera, the (front, back, left, right) tracking
-# counts and identification counts, as the code with a fresh matcher per call computed them (OpenCV 5.1.0).
+# the benchmark's template, 3-tick segments, KD-tree forest (the default when these were recorded): per tick the
+# main camera, the (front, back, left, right) tracking counts and identification counts, as the code with a fresh
+# matcher per call computed them (OpenCV 5.1.0).
 # SIFT's floating point may differ in another OpenCV build, so other versions skip this comparison.
 RECORDED_BENCH_TICKS = [
     ("front", (0, 0, 0, 0), (344, 0, 0, 0)),
@@ -270,7 +272,8 @@ def test_the_benchmark_streams_give_the_recorded_selections(bench_ticks):
 
     cameras = ("front", "back", "left", "right")
     template = np.ascontiguousarray(bench_ticks[0]["front"].image[60:180, 80:240])
-    policy = fl.FeatureLifetimeSelector(template=template, segment_s=1 / 6, workers=4)  # cameras in threads
+    policy = fl.FeatureLifetimeSelector(template=template, segment_s=1 / 6, workers=4,  # cameras in threads
+                                        flann_index="kdtree")
     policy.reset(cameras, "front", RATE_HZ)
     selections = [policy.step(frames) for frames in bench_ticks[: len(RECORDED_BENCH_TICKS)]]
     got = [(s.main_camera, tuple(s.debug["cameras"][c]["tracking_count"] for c in cameras),
@@ -325,3 +328,50 @@ def test_cameras_in_threads_give_exactly_the_sequential_result():
     assert sum(s.debug["cameras"]["cam_3"]["tracking_count"] for s in runs[0]) > 100  # tracks were followed
     closed = [s.segment for s in runs[0] if s.segment is not None]
     assert len(closed) == 2 and closed[-1].identification_ranking[0] == "cam_3"
+
+
+# --- The paper's K-means tree as the default, its parameters, and the ablation without the filter.
+
+
+def test_the_default_index_is_the_papers_kmeans_tree_with_flanns_defaults():
+    params = fl.Params()
+    assert params.flann_index == "kmeans"
+    assert fl.index_params(params) == {"algorithm": 2, "branching": 32, "iterations": 11}
+    assert fl.index_params(fl.Params(flann_index="kdtree")) == {"algorithm": 1, "trees": 5}
+    index = fl.build_index(np.random.default_rng(0).random((64, 128), dtype=np.float32), params)
+    assert index.flann.getAlgorithm() == 2  # FLANN_INDEX_KMEANS, the id OpenCV 5 no longer exports
+
+
+@pytest.mark.parametrize("field, value", [("flann_branching", 1), ("flann_iterations", 0), ("flann_iterations", -2),
+                                          ("flann_checks", 0), ("flann_trees", 0), ("flann_branching", 8.0),
+                                          ("lifetime_speed_filter", "no")])
+def test_bad_flann_parameters_are_refused(field, value):
+    with pytest.raises(ValueError, match=field):
+        fl.Params(**{field: value})
+
+
+def test_both_indexes_find_the_exact_neighbours_for_most_queries():
+    """Against brute-force 2-NN (the truth the approximate search estimates), on two frames of a translating texture."""
+    dx, dy = SHIFT_XY_PX
+    canvas = texture(np.random.default_rng(4), H + dy, W + dx)
+    sift = fl.make_sift(fl.Params())
+    _, train = fl.detect(view(canvas, 0, 0), sift)
+    _, query = fl.detect(view(canvas, dx, dy), sift)
+    exact = cv2.BFMatcher(cv2.NORM_L2).knnMatch(query, train, k=2)
+    exact_first = np.array([pair[0].trainIdx for pair in exact])
+    for flann_index in ("kmeans", "kdtree"):
+        params = fl.Params(flann_index=flann_index)
+        neighbours, _ = fl.build_index(train, params).flann.knnSearch(query, 2, params={"checks": params.flann_checks})
+        assert np.mean(neighbours[:, 0] == exact_first) > 0.9, flann_index
+
+
+def test_without_the_filter_every_matched_feature_counts(translating):
+    unfiltered = fl.Params(lifetime_speed_filter=False)
+    for features in translating:
+        np.testing.assert_array_equal(features.stable(unfiltered), features.ages_frames > 0)
+    # a still texture: long-lived but slow, so the filter keeps nothing and the ablation keeps every match
+    still = texture(np.random.default_rng(0), H, W)
+    tracked = _track([still] * 4, fl.Params())
+    assert [int(f.stable(fl.Params()).sum()) for f in tracked] == [0] * 4
+    counts = [int(f.stable(unfiltered).sum()) for f in tracked]
+    assert counts[0] == 0 and min(counts[1:]) > 0.9 * len(tracked[-1].ages_frames)

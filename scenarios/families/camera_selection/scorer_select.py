@@ -4,7 +4,10 @@ fixed cameras against the oracle's, for tracking and for identification.
 Tracking oracle: the camera that sees most of the objects of interest (spec.oracle.objects: free bodies such as the
 ball and the green box, or a person such as person.operator) while they move faster than min_speed_px in its image.
 Identification oracle: the camera that sees most of the template object (spec.oracle.template_object). Both are
-averaged per segment by a SegmentOracle with the method's own segment length (oracle_segments.py).
+averaged per segment by a SegmentOracle over segments of task.segment_s(spec) (oracle_segments.py).
+Besides the agreement of the rankings, identification is scored by the paper's own claim for it ("the video does
+not fail to display the green box"): whether the method's first camera shows the template object at all
+(identification_shows_target, metrics_select.shows_target), beside a random pick's expectation.
 """
 
 from __future__ import annotations
@@ -19,7 +22,11 @@ from rigbench.algorithms.camera_selection import SegmentSelection, Selection
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.context import RunContext
-from rigbench.scenarios.families.camera_selection.metrics_select import segment_agreement
+from rigbench.scenarios.families.camera_selection.metrics_select import (
+    SHOWS_TARGET_MIN_FRACTION,
+    segment_agreement,
+    shows_target,
+)
 from rigbench.scenarios.families.camera_selection.oracle_segments import (
     SegmentOracle,
     identification_score,
@@ -134,30 +141,36 @@ class CameraSelectScorer:
                 [method[i].tracking_ranking for i in scored], [tracking[i].ranking for i in scored]).items()
                 if k != "segments"})
         if all(s.identification_ranking for s in method) and self.template_geoms.size:
-            seen = [i for i in range(n) if max(ident[i].scores.values()) > 0]
+            seen = [i for i in range(n) if max(ident[i].scores.values()) > SHOWS_TARGET_MIN_FRACTION]
             metrics["identification_segments_scored"] = float(len(seen))
             if seen:
                 agreement = segment_agreement([method[i].identification_ranking for i in seen],
                                               [ident[i].ranking for i in seen])
                 metrics.update({f"identification_{k}": v for k, v in agreement.items() if k != "segments"})
+            # Paper 001's claim for identification: the selected view shows the target (metrics_select.shows_target)
+            metrics.update(shows_target([method[i].identification_ranking[0] for i in range(n)],
+                                        [ident[i].scores for i in range(n)]))
         if out_dir is not None:
             self._write_outputs(Path(out_dir), method, [t.ranking for t in tracking[:n]],
-                                [t.ranking for t in ident[:n]])
+                                [t.ranking for t in ident[:n]], [t.scores for t in ident[:n]])
         return {k: float(v) for k, v in metrics.items()}
 
-    def _write_outputs(self, out_dir: Path, method: list[SegmentSelection], oracle_tracking, oracle_ident) -> None:
+    def _write_outputs(self, out_dir: Path, method: list[SegmentSelection], oracle_tracking, oracle_ident,
+                       oracle_ident_scores) -> None:
         from rigbench.scenarios.families.camera_selection import plots
 
         buf = io.StringIO()
         writer = csv.writer(buf)
         writer.writerow(["segment", "start_s", "end_s", "method_tracking", "oracle_tracking", "method_identification",
                          "oracle_identification"] + [f"tracking_score/{c}" for c in self.cameras]
-                        + [f"identification_score/{c}" for c in self.cameras])
-        for s, ot, oi in zip(method, oracle_tracking, oracle_ident):
+                        + [f"identification_score/{c}" for c in self.cameras]
+                        + [f"oracle_identification_score/{c}" for c in self.cameras])
+        for s, ot, oi, ois in zip(method, oracle_tracking, oracle_ident, oracle_ident_scores):
             writer.writerow([s.index, f"{s.start_stamp_s:.3f}", f"{s.end_stamp_s:.3f}", " ".join(s.tracking_ranking),
                              " ".join(ot), " ".join(s.identification_ranking), " ".join(oi)]
                             + [f"{s.tracking_scores.get(c, 0.0):.3f}" for c in self.cameras]
-                            + [f"{s.identification_scores.get(c, 0.0):.3f}" for c in self.cameras])
+                            + [f"{s.identification_scores.get(c, 0.0):.3f}" for c in self.cameras]
+                            + [f"{ois.get(c, 0.0):.5f}" for c in self.cameras])
         write_bytes(out_dir / "segments.csv", buf.getvalue().encode())
         index = np.array([s.index for s in method])
         plots.plot_segment_scores(index, {c: np.array([s.tracking_scores.get(c, 0.0) for s in method])

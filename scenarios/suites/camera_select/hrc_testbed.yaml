@@ -8,7 +8,8 @@ description: |
   the cameras per segment for tracking (stable moving SIFT features) and for identification (matches to the
   template image of the crate); the rankings are compared with the oracle's (the operator and the objects visible
   and moving; the crate visible). The paper's method agreed with a human on 18 of 50 segments as first best and 14
-  of 50 as second best.
+  of 50 as second best. A visitor, who is no object of interest, loiters by the north fence for most of the run:
+  moving clutter in the far views of cam_1 and cam_4, which the lifetime and speed filter has to keep out.
 tags: [camera_select, paper001]
 duration_s: 100
 seed: 0
@@ -94,6 +95,18 @@ people:
         - {do: loiter, duration_s: 12.0, radius_m: 0.6, speed_m_s: 0.6}
         - {do: walk, to: [1.5, -1.5], speed_m_s: 1.0}
         - {do: turn, face_camera: cam_1}
+    # Not an object of interest (not in oracle.objects): someone watching the work from the north fence, outside
+    # the operator's round (|x| <= 1.25 m, |y| <= 1.2 m). From there they are in the far background of cam_1 and
+    # cam_4 (about 4 m away, the upper body above the top of those images) and out of cam_2's and cam_3's. They
+    # stand still until their start, loiter for 80 of the 100 s at the operator's own loitering pace (0.6 m/s: about
+    # 2 px/frame for the trunk at 4 m with these cameras' 386 px focal length, the limbs faster), then stand still.
+    # Listed after the operator, so the operator's timing jitter and random walk are drawn as before.
+    - name: visitor
+      start: [0.0, 1.65]
+      start_yaw_deg: -90
+      start_s: 4.0
+      actions:
+        - {do: loiter, duration_s: 80.0, radius_m: 0.25, speed_m_s: 0.6}
 selection:
   method: feature_lifetime   # paper 001: SIFT, FLANN + ratio test, lifetime > 2 frames, speed > 2 px/frame
   main_camera: cam_1
@@ -107,11 +120,20 @@ oracle:
 scorer: camera_select
 criteria:
   - {metric: segments, success: ">= 50"}
-  # The oracle's best view is spread over all four cameras (seed 0: 16, 12, 12 and 10 segments), so always keeping
-  # one camera agrees on about a third of the segments and a random pick on a quarter (top 2: a half).
-  - {metric: top1_agreement, success: ">= 0.55", acceptable: ">= 0.45"}
-  - {metric: top2_agreement, success: ">= 0.8", acceptable: ">= 0.7"}
-  # Identification runs and is reported (identification_*), but has no bound: at 320 x 240 the crate covers 2-3 %
-  # of an image and SIFT finds about one template match per frame in every camera, so its ranking is near chance.
+  # Set from paper 001 before any run with the visitor or the k-means tree: the paper's method agreed with a human
+  # on 18 of 50 segments as first best and 14 as second best (32 of 50 in the first two). Acceptable is matching the
+  # paper (18/50 = 0.36, 32/50 = 0.64); success is doing better than it, by at least one segment of 50 (19/50 =
+  # 0.38, 33/50 = 0.66): one segment is the smallest step the paper's own count can resolve. The oracle's best view is
+  # spread over all four cameras, so always keeping one camera agrees on about a third of the segments and a
+  # random pick on a quarter (top 2: a half).
+  - {metric: top1_agreement, success: ">= 0.38", acceptable: ">= 0.36"}
+  - {metric: top2_agreement, success: ">= 0.66", acceptable: ">= 0.64"}
+  # Identification: the paper reports no agreement count for it, only that the video selected by identification
+  # "does not fail to display the green box": every segment. So identification_shows_target (the method's first
+  # camera shows the template object, of the segments where some camera does) is bounded at 1.0 with no looser
+  # level (the paper states none); identification_top1/top2_agreement are reported without a bound. Read
+  # identification_shows_target beside identification_shows_target_chance (a random pick's expectation): when the
+  # crate is in every view, any choice shows it.
+  - {metric: identification_shows_target, success: ">= 1.0"}
   - {metric: identification_segments_scored, success: ">= 45"}
   - {metric: frames_ratio_min, success: ">= 1.0"}
