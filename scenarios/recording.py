@@ -29,8 +29,15 @@ def _quat_xyzw(xmat: np.ndarray) -> np.ndarray:
 
 
 def _rgba_u8(model: mujoco.MjModel, g: int) -> np.ndarray:
+    """A geom's flat colour for the 3-D view: its material's, tinted by the material's texture's mean colour when it
+    has one (a patterned shirt's material is white and its colours are in the texture, sim/people/figure.py)."""
     mat = model.geom_matid[g]
-    rgba = model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[g]
+    rgba = np.array(model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[g], np.float64)
+    tex = int(model.mat_texid[mat].max()) if mat >= 0 else -1
+    if tex >= 0 and model.tex_nchannel[tex] >= 3:
+        adr, n = model.tex_adr[tex], model.tex_width[tex] * model.tex_height[tex] * model.tex_nchannel[tex]
+        pixels = model.tex_data[adr:adr + n].reshape(-1, model.tex_nchannel[tex])
+        rgba[:3] *= pixels[:, :3].mean(axis=0) / 255.0
     return (np.clip(rgba, 0, 1) * 255).astype(np.uint8)
 
 

@@ -9,7 +9,10 @@ description: |
   template image of the crate); the rankings are compared with the oracle's (the operator and the objects visible
   and moving; the crate visible). The paper's method agreed with a human on 18 of 50 segments as first best and 14
   of 50 as second best. A visitor, who is no object of interest, loiters by the north fence for most of the run:
-  moving clutter in the far views of cam_1 and cam_4, which the lifetime and speed filter has to keep out.
+  moving clutter in the far views of cam_1 and cam_4, which the lifetime and speed filter has to keep out. By its
+  own numbers the filter cannot keep all of it out: the visitor's trunk moves at about 1.9 px/frame there, just under
+  the 2 px/frame speed threshold, and the legs faster, so their stable features count as tracking; how much that
+  costs the ranking is the finding.
 tags: [camera_select, paper001]
 duration_s: 100
 seed: 0
