@@ -33,7 +33,7 @@ def _rgba_u8(model: mujoco.MjModel, g: int) -> np.ndarray:
     has one (a patterned shirt's material is white and its colours are in the texture, sim/people/figure.py)."""
     mat = model.geom_matid[g]
     rgba = np.array(model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[g], np.float64)
-    tex = int(model.mat_texid[mat].max()) if mat >= 0 else -1
+    tex = int(model.mat_texid[mat][mujoco.mjtTextureRole.mjTEXROLE_RGB]) if mat >= 0 else -1
     if tex >= 0 and model.tex_nchannel[tex] >= 3:
         adr, n = model.tex_adr[tex], model.tex_width[tex] * model.tex_height[tex] * model.tex_nchannel[tex]
         pixels = model.tex_data[adr:adr + n].reshape(-1, model.tex_nchannel[tex])

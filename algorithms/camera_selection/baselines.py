@@ -54,7 +54,7 @@ class KeepMain:
                          MappingProxyType({}))
 
 
-ORB_LEVELS = 8  # OpenCV's default pyramid at 320 px wide, what MostFeatures has always used
+ORB_LEVELS = 8  # OpenCV's default pyramid, at the reference 320 px width (scaled with the width like the cap)
 
 
 @dataclass(frozen=True, slots=True)
@@ -174,8 +174,9 @@ class MotionEnergy:
     queue is full (NF = round(rate_hz * window_s) pairs) and the queue's mean exceeds `threshold_grey`. It then
     switches to the camera with the least mean energy over its queue (ties by camera order; cameras with no
     frame pair yet are not candidates), which may be the main camera itself (then nothing changes), and keeps
-    the new view until that one is blocked. A camera absent from a tick breaks its frame pair, as in the velocity
-    map. `scores` are minus the mean energy (higher = stiller view), for cameras with at least one pair.
+    the new view until that one is blocked. Unlike the velocity map it switches even when the stillest view is
+    above the threshold too (a turning robot moves every view): it has no notion of "every view is bad". A camera
+    absent from a tick breaks its frame pair, as in the velocity map. `scores` are minus the mean energy (higher = stiller view), for cameras with at least one pair.
     """
 
     def __init__(self, **params: Any) -> None:

@@ -620,15 +620,15 @@ class VelocityMapSelector:
         uncalibrated = [name for name in state.cameras if name not in self._calibrations]
         if uncalibrated:
             raise RuntimeError(f"velocity_map with ego_compensation: no calibration for cameras {uncalibrated}")
-        if not self._yaw.stamps_s:
-            raise RuntimeError("velocity_map with ego_compensation needs the wheel odometry: call "
-                               "observe_odometry() with each reading before step() (the camera-selection host "
-                               "does; a scenario without odometry cannot compensate)")
         rotations = {}
         for name, frame in frames.items():
             prev_stamp_s = state.per_camera[name].prev_stamp_s
-            if prev_stamp_s is None:
+            if prev_stamp_s is None:  # no frame pair yet: nothing to compensate
                 continue
+            if not self._yaw.stamps_s:
+                raise RuntimeError("velocity_map with ego_compensation needs the wheel odometry: call "
+                                   "observe_odometry() with each reading before step() (the camera-selection host "
+                                   "does; a scenario without odometry cannot compensate)")
             yaw_change_rad = self._yaw.yaw_at(float(frame.stamp_s)) - self._yaw.yaw_at(prev_stamp_s)
             rotations[name] = camera_rotation(self._calibrations[name].T_base_camera, yaw_change_rad)
         return rotations

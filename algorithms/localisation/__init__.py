@@ -1,4 +1,4 @@
-"""Localisation on the camera the switch chose (paper 000's purpose: stay localised, ../shared/papers/000_*.txt).
+"""Localisation on the camera the switch chose (paper 000's purpose: stay localised).
 
 `visual_odometry`: frame-to-frame VO on one grey camera with its depth (OpenCV corners, LK, PnP RANSAC), as planar
 base motion with a covariance. `fusion`: that VO fused with wheel odometry by inverse-covariance weighting behind a

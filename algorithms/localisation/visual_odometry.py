@@ -47,7 +47,7 @@ class VoParams:
     lk_window_px: int = 15
     lk_levels: int = 3
     min_depth_m: float = 0.3
-    max_depth_m: float = 8.0  # the noisy stereo model's sigma_z is about 0.4 m at 8 m (SPECS.md): beyond, too coarse
+    max_depth_m: float = 8.0  # the stereo model of sim/depth.py: sigma_z = z^2 sigma_d / (f b), about 0.4 m at 8 m
     ransac_reprojection_px: float = 1.0
     ransac_iterations: int = 100
     ransac_method: int = cv2.SOLVEPNP_SQPNP  # the minimal solver inside RANSAC (the final fit is solvePnPRefineLM)
@@ -132,7 +132,7 @@ class FrameToFrameVo:
 
     def step(self, frame: Frame, prior: Mat | None = None) -> VoIncrement:
         """The base motion from the reference frame to `frame` (prior: the expected (dx, dy, dyaw), e.g. the wheels'
-        increment, which seeds the tracker and PnP). Then `frame` becomes the reference (none without depth)."""
+        increment, which seeds the tracker). Then `frame` becomes the reference (none without depth)."""
         if self.calibration is None or frame.camera != self.calibration.name:
             raise ValueError(f"frame of camera {frame.camera!r}, but the VO runs on "
                              f"{None if self.calibration is None else self.calibration.name!r}: reset it first")
@@ -163,7 +163,8 @@ class FrameToFrameVo:
         if len(px) < p.min_inliers:
             return
         K = self._K
-        xyz = np.column_stack([(px[:, 0] - K[0, 2]) * z / K[0, 0], (px[:, 1] - K[1, 2]) * z / K[1, 1], z])
+        # OpenCV puts pixel centres at integer coordinates, K (sim/conventions.py) at +0.5: shift before K^-1.
+        xyz = np.column_stack([(px[:, 0] + 0.5 - K[0, 2]) * z / K[0, 0], (px[:, 1] + 0.5 - K[1, 2]) * z / K[1, 1], z])
         self._ref_grey, self._ref_px, self._ref_xyz = grey, px, xyz
 
     def _solve(self, grey: npt.NDArray[np.uint8], prior: Mat | None) -> VoIncrement:
@@ -174,7 +175,7 @@ class FrameToFrameVo:
         if prior is not None:
             T_cur_ref = np.linalg.inv(self._T_cam_base @ se2_matrix(prior) @ self._T_base_cam)
         guess, _ = cv2.projectPoints(self._ref_xyz, cv2.Rodrigues(T_cur_ref[:3, :3])[0], T_cur_ref[:3, 3], self._K, None)
-        guess = guess.reshape(-1, 2).astype(np.float32)
+        guess = (guess.reshape(-1, 2) - 0.5).astype(np.float32)  # K's pixel centres (+0.5) to OpenCV's
         flags = cv2.OPTFLOW_USE_INITIAL_FLOW if prior is not None else 0
         win = (p.lk_window_px, p.lk_window_px)
         cur, status, _ = cv2.calcOpticalFlowPyrLK(self._ref_grey, grey, self._ref_px, guess.copy(), winSize=win,
@@ -183,10 +184,9 @@ class FrameToFrameVo:
         tracked = int(good.sum())
         if tracked < p.min_inliers:
             return VoIncrement(False, 0, tracked, math.nan, reason="too few tracks")
-        obj, img = self._ref_xyz[good], cur.reshape(-1, 2)[good].astype(np.float64)
-        rvec0, tvec0 = cv2.Rodrigues(T_cur_ref[:3, :3])[0], T_cur_ref[:3, 3].reshape(3, 1).copy()
-        ok, rvec, tvec, inl = cv2.solvePnPRansac(obj, img, self._K, None, rvec0, tvec0,
-                                                 useExtrinsicGuess=False,
+        obj, img = self._ref_xyz[good], cur.reshape(-1, 2)[good].astype(np.float64) + 0.5  # to K's pixel centres
+        # RANSAC's minimal solver (SQPnP) takes no initial guess: the prior only seeds the tracker.
+        ok, rvec, tvec, inl = cv2.solvePnPRansac(obj, img, self._K, None,
                                                  iterationsCount=p.ransac_iterations,
                                                  reprojectionError=p.ransac_reprojection_px, confidence=0.999,
                                                  flags=self.params.ransac_method)

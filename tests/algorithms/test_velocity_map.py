@@ -466,7 +466,7 @@ def test_compensation_off_ignores_the_hooks_to_the_bit():
     assert "ego_rotation_deg" not in with_hooks[-1].debug
 
 
-def test_compensation_without_calibration_or_odometry_fails_at_the_first_step():
+def test_compensation_without_calibration_or_odometry_fails_at_the_first_frame_pair():
     image = texture(np.random.default_rng(11), H, W)
     frames = {c: frame(c, 0, image, 18.0) for c in RIG}
     policy = vm.VelocityMapSelector(ego_compensation=True)
@@ -474,8 +474,10 @@ def test_compensation_without_calibration_or_odometry_fails_at_the_first_step():
     with pytest.raises(RuntimeError, match="calibration"):
         policy.step(frames)
     policy.set_calibration(_calibrations())
+    policy.step(frames)  # the first frames pair with nothing: no rotation is needed yet, nor odometry
     with pytest.raises(RuntimeError, match="odometry"):
-        policy.step(frames)
+        policy.step({c: frame(c, 1, image, 18.0) for c in RIG})
+    policy.reset(tuple(RIG), "front", 18.0)
     policy.set_calibration({"front": _calibrations()["front"]})
     policy.observe_odometry(_odometry(0.0, 0.0))
     with pytest.raises(RuntimeError, match="no calibration for cameras"):

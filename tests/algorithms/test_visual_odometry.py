@@ -1,7 +1,8 @@
 """The localiser the camera switch serves (algorithms/localisation): VO on synthetic frames of a textured plane.
 
 A plane at known depth seen by a camera with the Guidance's intrinsics (320 x 240, f = 247 px) is rendered exactly by
-the plane's homography, H = K (R - t n^T / d) K^-1, so the true motion of every frame is known. No simulator.
+the plane's homography, H = K (R + t n^T / d) K^-1 (for X_k = R X_0 + t and the plane n.X_0 = d), so the true motion
+of every frame is known. Pixel centres at +0.5, as the simulator's (sim/conventions.py). No simulator.
 """
 
 from __future__ import annotations
@@ -47,8 +48,8 @@ class PlaneWorld:
 
     def __init__(self, cameras=("front/left", "back/left")) -> None:
         self.textures = {c: texture(seed=i) for i, c in enumerate(cameras)}
-        self.K = INTR.K
-        self._rays = None
+        # K of the OpenCV pixel index (centres at integers), for warpPerspective: the simulator's K shifted by -0.5
+        self.K_index = INTR.K - np.array([[0.0, 0.0, 0.5], [0.0, 0.0, 0.5], [0.0, 0.0, 0.0]])
 
     def frame(self, camera: str, pose: Pose2D, *, index: int = 0, stamp_s: float = 0.0, depth: bool = True,
               flat: bool = False) -> Frame:
@@ -57,7 +58,7 @@ class PlaneWorld:
         T_camk_cam0 = np.linalg.inv(T_cam0_camk)
         R, t = T_camk_cam0[:3, :3], T_camk_cam0[:3, 3]
         n = np.array([0.0, 0.0, 1.0])
-        H = self.K @ (R + np.outer(t, n) / PLANE_DEPTH_M) @ np.linalg.inv(self.K)  # cam0 pixel -> camk pixel
+        H = self.K_index @ (R + np.outer(t, n) / PLANE_DEPTH_M) @ np.linalg.inv(self.K_index)  # cam0 px -> camk px
         tex = self.textures[camera]
         off = np.array([[1.0, 0, -(tex.shape[1] - INTR.width_px) / 2], [0, 1.0, -(tex.shape[0] - INTR.height_px) / 2],
                         [0, 0, 1.0]])  # texture pixel -> cam0 pixel: the texture's centre is the start view
@@ -66,11 +67,12 @@ class PlaneWorld:
             img = np.full_like(img, 128)
         depth_m = None
         if depth:
-            # The plane n.X0 = d in camk: (R^T n).Xk = d - n.t0, with X0 = R^T (Xk - t); z = d_k / (n_k . ray).
+            # The plane n.X0 = d in camk: (R n).Xk = d + (R n).t, with X0 = R^T (Xk - t); z = d_k / (n_k . ray).
             n_k = R @ n
             d_k = PLANE_DEPTH_M + n_k @ t
             u, v = np.meshgrid(np.arange(INTR.width_px), np.arange(INTR.height_px))
-            rays = np.stack([(u - INTR.cx_px) / INTR.fx_px, (v - INTR.cy_px) / INTR.fy_px, np.ones_like(u, float)], -1)
+            rays = np.stack([(u + 0.5 - INTR.cx_px) / INTR.fx_px, (v + 0.5 - INTR.cy_px) / INTR.fy_px,
+                             np.ones_like(u, float)], -1)
             depth_m = (d_k / (rays @ n_k)).astype(np.float32)
         return Frame(index, stamp_s, camera, INTR, img, depth_m)
 
@@ -112,6 +114,8 @@ def test_vo_recovers_a_known_motion_of_a_textured_plane(world, camera, delta):
     # The covariance is a covariance: symmetric, positive definite, and the error is within a few sigma of it.
     assert np.allclose(inc.covariance, inc.covariance.T)
     assert np.all(np.linalg.eigvalsh(inc.covariance) > 0)
+    error = inc.delta - np.asarray(delta)
+    assert error @ np.linalg.solve(inc.covariance, error) < 16.0  # Mahalanobis distance under 4 sigma
 
 
 def _drive(world: PlaneWorld, poses: list[Pose2D], cameras: list[str], *, odom_poses: list[Pose2D] | None = None,

@@ -2,7 +2,8 @@
 scored against truth with evo.
 
 Paper 000 switches cameras so that the robot stays localised. `LocaliserTracks` runs one FusedLocaliser per named
-track ("method": the method's main camera; "keep_main": never switching; "oracle": the oracle's best camera), all on
+track ("method": the method's main camera; "keep_main": never switching; "oracle": the cameras of the oracle
+follower, metrics.oracle_follow, which leaves a deficient view at the first deficient frame), all on
 the same frames and wheel readings, plus the wheels alone, and reports the absolute trajectory error of each.
 
 Conventions (the drive family's, scenarios/families/drive/scorer.py, and sim/odometry.py): the odometry frame starts

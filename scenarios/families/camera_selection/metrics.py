@@ -3,7 +3,7 @@
 Pure functions over per-frame series aligned on the method's frame ticks (no scorer state here; the switching
 scorer collects the series and calls these at the end of a run). The per-frame oracle scores come from
 `oracle_localisation.localisation_score` (the fraction of a camera's image that is textured, static world with true
-image motion below V_min); the visibility fractions from `sim.ground_truth.CameraVisibility` are kept for the plots.
+image motion below V_min).
 
 Definitions (T frames, stamps t_0 < ... < t_{T-1}; s_c[k] = camera c's oracle score at frame k; main_k = the
 method's main camera after frame k's decision, main_{-1} = initial_main; parameters in `SwitchParams`):
@@ -17,16 +17,17 @@ method's main camera after frame k's decision, main_{-1} = initial_main; paramet
   hand-overs       walking along the run: the camera in use is main; the first occlusion of main starting at or
                    after the current frame is owed a hand-over (its onset = the first frame of the run, or the
                    current frame when the run began earlier); the method's next change of main at or after the
-                   onset is the hand-over; the new main is then followed the same way. A change of main before
-                   the onset moves on to the new main without a hand-over owed (it may be a false switch).
+                   onset, and no later than false_window_s after the run's last frame, is the hand-over; the new
+                   main is then followed the same way. A change of main before the onset, or after that, moves on
+                   to the new main without a hand-over made (it may be a false switch).
                    `handovers_owed` and `handovers_made` count them.
   the switch       the first hand-over: `occluded` = 1, `occlusion_onset_s` its onset, `switched` = 1 and
                    `switch_latency_s` = t_switch - onset. Owed but not made: `switched` = 0 and the latency is the
                    remaining time t_{T-1} - onset (a lower bound of the true latency). Nothing owed: `occluded` = 0,
                    `occlusion_onset_s` = -1, latency 0, `switched_to_index` = -1, `chose_oracle_*` = 0.
                    `second_switch_latency_s` is the same for the second hand-over (0 when none is owed).
-  chose_oracle_*   at the switch frame, each camera's mean score over the trailing window (window_s, what the
-                   method could have seen), WITHOUT the camera the method left: `chose_oracle_best` = 1 when the
+  chose_oracle_*   at the switch frame, each camera's mean score over the trailing window (the frames with
+                   t_k - window_s < t <= t_k: what the method could have seen), WITHOUT the camera the method left: `chose_oracle_best` = 1 when the
                    chosen camera's mean is within `best_margin` (relative) of the best one's, so a near-tie is as
                    good as the best; `chose_oracle_best_strict` = 1 only for the best itself (ties by rig order);
                    `chose_oracle_top2` = 1 for the best two or a camera within the margin of the best.
@@ -34,7 +35,7 @@ method's main camera after frame k's decision, main_{-1} = initial_main; paramet
                    frame, excluding the view that should have been left; nothing owed: at the last frame, excluding
                    the final main).
   oracle_regret    the oracle score lost by the camera in use against the best one, relative, over the window
-                   after the decision: per camera the mean score over frames in [t_d, t_d + window_s]; regret =
+                   after the decision: per camera the mean score over frames with t_d <= t < t_d + window_s; regret =
                    (best - chosen) / best, clipped to [0, 1], 0 when best = 0. The decision t_d is the switch (best
                    among the cameras other than the one left); owed but not made, the onset (the kept main against
                    the best other); nothing owed, the first change of main if any (against every camera: nothing
@@ -43,8 +44,9 @@ method's main camera after frame k's decision, main_{-1} = initial_main; paramet
                    [t_k - false_window_s, t_k]: nothing persistent was wrong with the view left.
   lost_fraction    frames whose main camera is deficient (per frame, no persistence): localisation on a view
                    that another camera would have served better. `lost_s` is that in seconds (frames x the frame
-                   period); `lost_per_occluded_s` divides it by the seconds of the owed occlusions (the runs of the
-                   hand-overs), so it does not shrink with a longer run; with no occlusion it is `lost_fraction`.
+                   period). `lost_per_occluded` is the part of the owed occlusions (the hand-overs' runs, from
+                   onset to last frame) spent on the deficient view, in [0, 1], so that it does not shrink with a
+                   longer run; 0 when nothing was owed.
   oracle_agreement frames where main_k is the oracle's best by the trailing window mean (nothing excluded).
 """
 
@@ -78,7 +80,7 @@ SWITCH_METRICS: tuple[MetricDef, ...] = (
     MetricDef("false_switches", "higher", "1", "switches away from a view that had no occlusion"),
     MetricDef("lost_fraction", "higher", "1", "frames on a view that the oracle finds deficient"),
     MetricDef("lost_s", "higher", "s", "seconds on a view that the oracle finds deficient"),
-    MetricDef("lost_per_occluded_s", "higher", "1", "lost seconds per second of owed occlusion"),
+    MetricDef("lost_per_occluded", "higher", "1", "part of the owed occlusions spent on the occluded view"),
     MetricDef("oracle_agreement", "lower", "1", "frames whose main camera is the oracle's best"),
 )
 # What switch_metrics() returns; the scorer adds the localiser's (localiser_eval.py) when the scenario has a robot.
@@ -120,8 +122,6 @@ class SwitchTimeline:
     main_camera: tuple[str, ...]  # (T,) the method's main camera after each frame's decision
     blocked: npt.NDArray[np.bool_]  # (T,) the method's blocked flag
     oracle_score: Mapping[str, npt.NDArray[np.float64]]  # camera -> (T,) the oracle's per-frame score
-    static_fraction: Mapping[str, npt.NDArray[np.float64]]  # camera -> (T,) truth, for the plots
-    dynamic_fraction: Mapping[str, npt.NDArray[np.float64]]  # camera -> (T,) truth, for the plots
     initial_main: str
     cameras: tuple[str, ...] = field(default=())  # rig order; () = the keys of oracle_score
 
@@ -136,20 +136,17 @@ class SwitchTimeline:
         blocked = np.array(self.blocked, dtype=bool)
         blocked.setflags(write=False)
         set_(self, "blocked", blocked)
-        for kind in ("oracle_score", "static_fraction", "dynamic_fraction"):
-            set_(self, kind, {k: _read_only_float(v) for k, v in getattr(self, kind).items()})
+        set_(self, "oracle_score", {k: _read_only_float(v) for k, v in self.oracle_score.items()})
         set_(self, "cameras", tuple(self.cameras) or tuple(self.oracle_score))
         for name, length in (("main_camera", len(self.main_camera)), ("blocked", len(self.blocked))):
             if length != n:
                 raise ValueError(f"{name} has {length} entries for {n} stamps")
-        for kind in ("oracle_score", "static_fraction", "dynamic_fraction"):
-            series = getattr(self, kind)
-            missing = sorted(set(self.cameras) - set(series))
-            if missing:
-                raise ValueError(f"{kind} lacks cameras {missing}")
-            for name, values in series.items():
-                if values.shape != (n,):
-                    raise ValueError(f"{kind}[{name!r}] has shape {values.shape}, expected ({n},)")
+        missing = sorted(set(self.cameras) - set(self.oracle_score))
+        if missing:
+            raise ValueError(f"oracle_score lacks cameras {missing}")
+        for name, values in self.oracle_score.items():
+            if values.shape != (n,):
+                raise ValueError(f"oracle_score[{name!r}] has shape {values.shape}, expected ({n},)")
         unknown = sorted(set(self.main_camera) - set(self.cameras))
         if self.initial_main not in self.cameras or unknown:
             raise ValueError(f"main cameras {sorted({self.initial_main, *unknown})} must be among {list(self.cameras)}")
@@ -176,12 +173,13 @@ class SwitchTimeline:
         return np.stack([self.oracle_score[c] for c in self.cameras])
 
     def window_means(self, k: int, window_s: float, *, forward: bool) -> dict[str, float]:
-        """Per camera, the mean score over frames in [t_k - window_s, t_k] (or [t_k, t_k + window_s])."""
+        """Per camera, the mean score over the frames with t_k - window_s < t <= t_k (trailing: round(rate x
+        window_s) frames, as WindowedOracle keeps) or t_k <= t < t_k + window_s (forward)."""
         t = self.stamps_s
         if forward:
-            sel = (t >= t[k] - _STAMP_EPS_S) & (t <= t[k] + window_s + _STAMP_EPS_S)
+            sel = (t >= t[k] - _STAMP_EPS_S) & (t < t[k] + window_s - _STAMP_EPS_S)
         else:
-            sel = (t >= t[k] - window_s - _STAMP_EPS_S) & (t <= t[k] + _STAMP_EPS_S)
+            sel = (t > t[k] - window_s + _STAMP_EPS_S) & (t <= t[k] + _STAMP_EPS_S)
         return {c: float(self.oracle_score[c][sel].mean()) for c in self.cameras}
 
     def trailing_best(self, window_s: float) -> tuple[str, ...]:
@@ -228,6 +226,7 @@ def handovers(timeline: SwitchTimeline, params: SwitchParams = SwitchParams(),
               runs: Mapping[str, list[tuple[int, int]]] | None = None) -> list[Handover]:
     """The owed hand-overs along the run, in order (definition in the module docstring)."""
     runs = occlusion_runs(timeline, params) if runs is None else runs
+    t = timeline.stamps_s
     changes = timeline.change_frames()
     out: list[Handover] = []
     main, k = timeline.initial_main, 0
@@ -239,7 +238,9 @@ def handovers(timeline: SwitchTimeline, params: SwitchParams = SwitchParams(),
         if next_change is not None and next_change < onset[0]:
             main, k = timeline.main_camera[next_change], next_change + 1
             continue
-        out.append(Handover(main, onset[0], onset[1], next_change))
+        # A change long after the occlusion ended is no hand-over of it (count_false_switches judges it).
+        late = next_change is not None and t[next_change] > t[onset[1]] + params.false_window_s + _STAMP_EPS_S
+        out.append(Handover(main, onset[0], onset[1], None if late else next_change))
         if next_change is None:
             break
         main, k = timeline.main_camera[next_change], next_change + 1
@@ -339,7 +340,10 @@ def switch_metrics(timeline: SwitchTimeline, params: SwitchParams = SwitchParams
     lost = flags[main_index, np.arange(timeline.frames)]
     period = timeline.frame_period_s
     lost_s = float(np.count_nonzero(lost)) * period
-    occluded_s = sum(float(t[h.run_last_frame] - t[h.onset_frame]) + period for h in owed)
+    # Within each owed occlusion: the frames still on the view it occludes.
+    occluded = sum(h.run_last_frame - h.onset_frame + 1 for h in owed)
+    stayed = sum(sum(timeline.main_camera[j] == h.left for j in range(h.onset_frame, h.run_last_frame + 1))
+                 for h in owed)
     best = timeline.trailing_best(params.window_s)
     out.update(
         handovers_owed=float(len(owed)),
@@ -348,7 +352,7 @@ def switch_metrics(timeline: SwitchTimeline, params: SwitchParams = SwitchParams
         false_switches=float(count_false_switches(timeline, params, runs)),
         lost_fraction=float(np.mean(lost)),
         lost_s=lost_s,
-        lost_per_occluded_s=lost_s / occluded_s if occluded_s > 0 else float(np.mean(lost)),
+        lost_per_occluded=stayed / occluded if occluded else 0.0,
         oracle_agreement=float(np.mean([m == b for m, b in zip(timeline.main_camera, best)])),
     )
     return out

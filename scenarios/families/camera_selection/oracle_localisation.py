@@ -35,8 +35,10 @@ sim.conventions) COUNTS when all of:
       What remains is the parallax of the translation. Why: a rotation moves every pixel alike, whatever the
       depth, and a localiser predicts it from its gyro or wheels; it does not make one view worse than another
       for staying localised. Without the discount a robot turning at 0.07 rad/s (1 px/frame at f = 247 px,
-      18 fps) drives every view's score to about 0, and the oracle could no longer say that an occluded view is
-      worse than a free one while turning. The translation's parallax (the lateral views of a driving robot) is
+      18 fps) keeps only a band of about a third of each view's columns under V_min, and every view's score falls
+      with it (measured in camera_switch/turn_in_place: 0.04 - 0.07 where 0.2 - 0.27 is the view's textured
+      static world), so the oracle could no longer say that an occluded view is worse than a free one while
+      turning. The translation's parallax (the lateral views of a driving robot) is
       kept: it is what paper 000's V_min rejects.
 
     fraction                 = counted pixels / grid pixels            (the oracle's per-frame score)

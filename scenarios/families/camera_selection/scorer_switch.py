@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rigbench.algorithms.camera_selection import Selection
+from rigbench.algorithms.camera_selection import GUIDANCE, Selection
 from rigbench.algorithms.types import Observation
 from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.context import RunContext
@@ -42,7 +42,8 @@ class CameraSwitchScorer:
         self.cameras = selection_cameras(spec)
         self.initial_main = ctx.resolve_camera(spec.selection.main_camera)
         self.window_frames = ctx.frames_per_window(selection_rate_hz(spec), window_s(spec))
-        # The live "oracle best" series of the recording; the metrics recompute the same windows from the scores.
+        # The live "oracle best" series of the recording and the CSV; the metrics take the same trailing window
+        # (the last window_frames frames) from the scores.
         self.oracle = WindowedOracle(self.cameras, self.window_frames)
         self.params = switch_params(spec)
         # The localiser the switch serves (paper 000's purpose: stay localised), on three camera sequences of the
@@ -51,9 +52,13 @@ class CameraSwitchScorer:
         self.localiser = LocaliserTracks(ctx.calibration) if spec.world.robot is not None else None
         self._oracle_main = self.initial_main
         self.K = {c: ctx.calibration[c].intrinsics.K for c in self.cameras}
-        self._params = LocalisationParams(stride_px=spec.oracle.stride_px, discount_rotation=spec.oracle.discount_rotation)
+        self._params = LocalisationParams(stride_px=spec.oracle.stride_px,
+                                          discount_rotation=spec.oracle.discount_rotation)
+        # oracle.v_min_px is at paper 000's sensor, as the method's V_min: the same apparent angular rate in each
+        # camera's own pixels and frames (GUIDANCE.scale_image_speed), so oracle and method share one "static".
+        self._v_min_px = {c: GUIDANCE.scale_image_speed(spec.oracle.v_min_px, ctx.calibration[c].intrinsics,
+                                                        ctx.calibration[c].rate_hz) for c in self.cameras}
         self._T_prev: dict[str, np.ndarray] = {}
-        self._main = self.initial_main
         self.stamps_s: list[float] = []
         self.main_after: list[str] = []
         self.blocked: list[bool] = []
@@ -75,7 +80,7 @@ class CameraSwitchScorer:
             # The true motion between the previous frame and this one (none at the first frame).
             T_prev = self._T_prev.get(c, T_now)
             scores[c] = localisation_score(truth.depth_m[c], truth.static_mask[c], truth.image_clean[c], self.K[c],
-                                           T_now, T_prev, self.spec.oracle.v_min_px, self._params).fraction
+                                           T_now, T_prev, self._v_min_px[c], self._params).fraction
             self._T_prev[c] = T_now
         self.oracle.push(selection.stamp_s, scores)
         self._oracle_main = oracle_follow({c: (v,) for c, v in scores.items()}, self.cameras, self._oracle_main,
@@ -97,7 +102,6 @@ class CameraSwitchScorer:
             self.hist_stamps_s.append(selection.stamp_s)
             for c in self.cameras:
                 self.histograms[c].append(np.asarray(hists[c], dtype=np.float64))
-        self._main = selection.main_camera
         series = {"selection/main_index": float(self.cameras.index(selection.main_camera)),
                   "selection/oracle_best_index": float(self.cameras.index(self.ranking[-1][0])),
                   "selection/blocked": float(selection.blocked)}
@@ -109,8 +113,6 @@ class CameraSwitchScorer:
         return SwitchTimeline(
             stamps_s=np.asarray(self.stamps_s), main_camera=tuple(self.main_after), blocked=np.asarray(self.blocked),
             oracle_score={c: np.asarray(v) for c, v in self.oracle_score.items()},
-            static_fraction={c: np.asarray(v) for c, v in self.static_fraction.items()},
-            dynamic_fraction={c: np.asarray(v) for c, v in self.dynamic_fraction.items()},
             initial_main=self.initial_main, cameras=self.cameras)
 
     def finish(self, out_dir: Path | None = None) -> dict[str, float]:

@@ -8,7 +8,7 @@ Everything here is light (pydantic, no simulator): the loader validates with it 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -16,12 +16,11 @@ from rigbench.scenarios.cameras import camera_rates, resolve_camera
 from rigbench.scenarios.errors import ScenarioError
 from rigbench.scenarios.families.base import LoadOptions, Section
 from rigbench.scenarios.spec import Bool, Float, Int, ScenarioSpec
+from rigbench.scenarios.families.camera_selection.metrics import SwitchParams
 from rigbench.sim.assets import scenes_dir
 
-if TYPE_CHECKING:
-    from rigbench.scenarios.families.camera_selection.metrics import SwitchParams
-
 DEFAULT_WINDOW_S = 2.0
+_SWITCH = SwitchParams()  # the switching metrics' defaults: the oracle section below starts from them
 
 SELECTION_METHODS = {
     "velocity_map": "rigbench.algorithms.camera_selection:VelocityMapSelector",  # paper 000
@@ -56,20 +55,23 @@ class OracleSpec(_Strict):
     The oracle's windows are the scenario's, never the method's: a method with a longer window must not be judged by
     a slower oracle."""
 
-    v_min_px: Float = Field(1.0, gt=0, le=100, description="px/frame: true image motion below this counts as static")
-    window_s: Float = Field(DEFAULT_WINDOW_S, gt=0, le=600, description="camera_switch: the oracle's averaging "
+    v_min_px: Float = Field(1.0, gt=0, le=100, description="camera_switch: px/frame at paper 000's sensor (320 x 240, "
+                            "f 247 px, 18 fps; scaled to each camera as the method's V_min is): true image motion "
+                            "below this counts as static")
+    window_s: Float = Field(_SWITCH.window_s, gt=0, le=600, description="camera_switch: the oracle's averaging "
                             "window (chose_oracle_* look back over it, oracle_regret forward)")
     stride_px: Int = Field(4, ge=1, le=32)
     discount_rotation: Bool = Field(True, description="camera_switch: judge image motion without the part the "
                                     "camera's rotation explains (oracle_localisation.py says why)")
-    best_margin: Float = Field(0.05, ge=0, lt=1, description="camera_switch: a camera within this relative margin "
+    best_margin: Float = Field(_SWITCH.best_margin, ge=0, lt=1, description="camera_switch: a camera within this relative margin "
                                "of the oracle's best counts as the best (chose_oracle_best)")
-    deficit_ratio: Float = Field(0.5, gt=0, le=1, description="camera_switch: a view is deficient below this "
+    deficit_ratio: Float = Field(_SWITCH.deficit_ratio, gt=0, le=1, description="camera_switch: a view is deficient below this "
                                  "fraction of the best other view's score ...")
-    deficit_min: Float = Field(0.02, ge=0, le=1, description="camera_switch: ... and at least this far below it")
-    min_occlusion_s: Float = Field(1.0, gt=0, le=600, description="camera_switch: a deficiency this long owes a "
+    deficit_min: Float = Field(_SWITCH.deficit_min, ge=0, le=1, description="camera_switch: ... and at least this far below it")
+    min_occlusion_s: Float = Field(_SWITCH.min_occlusion_s, gt=0, le=600, description="camera_switch: a deficiency this long owes a "
                                    "hand-over; a shorter one is transient")
-    false_window_s: Float = Field(2.0, gt=0, le=600)
+    false_window_s: Float = Field(_SWITCH.false_window_s, gt=0, le=600, description="camera_switch: a switch away "
+                                  "from a view with no occlusion this far back is a false one")
     segment_s: Float = Field(DEFAULT_WINDOW_S, gt=0, le=600, description="camera_select: the oracle's segment")
     min_speed_px: Float = Field(2.0, ge=0, le=1000, description="camera_select: objects faster than this count as moving")
     objects: tuple[str, ...] = ("ball", "green_box")
@@ -118,8 +120,6 @@ def segment_s(spec: ScenarioSpec) -> float:
 
 def switch_params(spec: ScenarioSpec) -> SwitchParams:
     """The switching metrics' margins and windows, from the scenario's oracle section."""
-    from rigbench.scenarios.families.camera_selection.metrics import SwitchParams
-
     o = spec.oracle
     return SwitchParams(window_s=o.window_s, best_margin=o.best_margin, deficit_ratio=o.deficit_ratio,
                         deficit_min=o.deficit_min, min_occlusion_s=o.min_occlusion_s, false_window_s=o.false_window_s)

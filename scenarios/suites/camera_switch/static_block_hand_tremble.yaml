@@ -5,8 +5,9 @@ description: |
   moves a little, which perturbs the optical flow. The robot stands in the lab with the front camera as its main
   view; a person walks up and covers the front lens with a palm that trembles, 2 mm at 8 Hz (physiological tremor
   is a few millimetres at 8-12 Hz), for several seconds. At 4 to 6 cm from the lens 2 mm is about 247 px x 0.002 m /
-  0.05 m = 10 px in the image, so the palm's flow (where it has any texture to track) is far above V_min. The method
-  must switch to the oracle's best.
+  0.05 m = 10 px in the image, so the palm's flow (where it has any texture to track) is far above V_min. The palm
+  is plain skin, so the corners it offers are few (its outline and shading): what the tremble moves is mostly the
+  edge between palm and room. The method must switch to the oracle's best.
 tags: [camera_switch, paper000]
 duration_s: 16
 seed: 0
@@ -24,7 +25,7 @@ rig:
   max_depth_streams: 4
   ultrasonic: false
 # A little wheel-odometry error (1 % per wheel, opposite signs: a slow drift in heading) for the localiser.
-odometry: {scale_error_left: 0.01, scale_error_right: -0.01}
+odometry: {scale_error_left: 0.01, scale_error_right: -0.01, slip_sigma: 0.02}
 motion: {kind: stand}
 people:
   timing_jitter_s: 0.5

@@ -3,7 +3,10 @@ name: camera_switch/static_block_textured
 description: |
   static_block with a patterned visitor: the person wears a checked shirt and checked trousers (3 cm checks),
   so the legs that fill the blocked front view are full of ORB corners. A view that loses its features is no longer
-  the sign of a block: the method must see that the features it keeps are not static. Otherwise as static_block:
+  the sign of a block. The person stands still (a kinematic figure does not sway), so the corners on the legs have no
+  flow and are static to a |v| < V_min test: by physics, a method that judges a view by its static features cannot
+  see this block, and the oracle (which knows the legs are no part of the world) owes a hand-over. Whether a method
+  passes is the finding. Otherwise as static_block:
   Paper 000, section 5.1 (static test). The PatrolBot stands in the textured lab with its four-unit Guidance rig at
   18 fps; the front camera is the main (localisation) view. After the queues have filled, a person walks up from the
   front-left, stands 0.25 m in front of the front camera (its legs fill the view) for several seconds, and walks away. The method must notice
@@ -26,7 +29,7 @@ rig:
   max_depth_streams: 4
   ultrasonic: false
 # A little wheel-odometry error (1 % per wheel, opposite signs: a slow drift in heading) for the localiser.
-odometry: {scale_error_left: 0.01, scale_error_right: -0.01}
+odometry: {scale_error_left: 0.01, scale_error_right: -0.01, slip_sigma: 0.02}
 motion: {kind: stand}
 people:
   # The seed moves the person's start by up to 0.5 s and their walking speed by up to 5 %.

@@ -23,7 +23,7 @@ rig:
   max_depth_streams: 4
   ultrasonic: false
 # A little wheel-odometry error (1 % per wheel, opposite signs: a slow drift in heading) for the localiser.
-odometry: {scale_error_left: 0.01, scale_error_right: -0.01}
+odometry: {scale_error_left: 0.01, scale_error_right: -0.01, slip_sigma: 0.02}
 motion: {kind: stand}
 people:
   # The seed moves each start by up to 0.5 s and each walking speed by up to 5 %.

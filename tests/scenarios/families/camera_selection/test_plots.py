@@ -43,14 +43,11 @@ def test_histograms_over_time_writes_a_png_with_the_switch_lines(tmp_path: Path)
 
 def _timeline(switch_at: int, n: int = 50) -> SwitchTimeline:
     main = ("front",) * switch_at + ("back",) * (n - switch_at)
-    dynamic = {name: np.zeros(n) for name in CAMERAS}
-    dynamic["front"][15:] = 0.8
-    static = {name: np.linspace(0.2, 0.8, n) for name in CAMERAS}
     scores = {name: np.full(n, 0.2) for name in CAMERAS}
     scores["front"][15:] = 0.0
     return SwitchTimeline(
         stamps_s=np.arange(n) / 10.0, main_camera=main, blocked=np.arange(n) >= 18, oracle_score=scores,
-        static_fraction=static, dynamic_fraction=dynamic, initial_main="front", cameras=CAMERAS)
+        initial_main="front", cameras=CAMERAS)
 
 
 def test_selection_timeline_draws_the_switch_where_it_happened(tmp_path: Path) -> None:

@@ -37,9 +37,8 @@ def timeline(*, switches: dict[float, str] | None = None, blocks: dict[str, tupl
     series = {name: np.full(N, value) for name, value in (scores or SCORES).items()}
     for name, (start_s, end_s) in (blocks or {}).items():
         series[name][frame_at(start_s):frame_at(end_s)] = 0.0
-    flat = {name: np.zeros(N) for name in CAMERAS}
     return SwitchTimeline(stamps_s=STAMPS, main_camera=tuple(main), blocked=np.zeros(N, bool), oracle_score=series,
-                          static_fraction=flat, dynamic_fraction=flat, initial_main="front", cameras=CAMERAS)
+                          initial_main="front", cameras=CAMERAS)
 
 
 def test_a_switch_to_the_oracles_best_after_the_onset() -> None:
@@ -52,9 +51,9 @@ def test_a_switch_to_the_oracles_best_after_the_onset() -> None:
     assert metrics["switched_to_index"] == metrics["oracle_best_index"] == 2.0  # back, in rig order
     assert metrics["switches"] == 1.0 and metrics["false_switches"] == 0.0
     assert metrics["handovers_owed"] == metrics["handovers_made"] == 1.0 and metrics["second_switch_latency_s"] == 0
-    # lost from the onset until the switch: 15 frames of 1.5 s, of 7 s of occlusion
+    # lost from the onset until the switch: 15 frames of 1.5 s, of the 70 frames of the occlusion
     assert metrics["lost_fraction"] == pytest.approx(15 / N)
-    assert metrics["lost_s"] == pytest.approx(1.5) and metrics["lost_per_occluded_s"] == pytest.approx(1.5 / 7.0)
+    assert metrics["lost_s"] == pytest.approx(1.5) and metrics["lost_per_occluded"] == pytest.approx(15 / 70)
 
 
 def test_a_near_tie_counts_as_the_best_but_not_strictly() -> None:
@@ -82,8 +81,8 @@ def test_the_best_excludes_the_view_left_and_regret_looks_forward() -> None:
     # Back is blocked too from 5 s: at the switch (4 s) back was the best; in the 2 s after it loses.
     metrics = switch_metrics(timeline(blocks={"front": (3.0, 10.0), "back": (5.0, 10.0)}, switches={4.0: "back"}))
     assert metrics["chose_oracle_best_strict"] == 1.0
-    # forward window [4, 6]: 21 frames, back scores 0.3 on 10 of them, left 0.2 on all
-    assert metrics["oracle_regret"] == pytest.approx((0.2 - 0.3 * 10 / 21) / 0.2)
+    # forward window [4, 6): 20 frames, back scores 0.3 on 10 of them, left 0.2 on all
+    assert metrics["oracle_regret"] == pytest.approx((0.2 - 0.3 * 10 / 20) / 0.2)
 
 
 def test_a_switch_without_any_occlusion_is_false() -> None:
@@ -118,7 +117,7 @@ def test_no_switch_after_an_occlusion_charges_the_remaining_time_and_full_regret
     assert metrics["switched"] == 0.0 and metrics["switches"] == 0.0 and metrics["handovers_made"] == 0.0
     assert metrics["switch_latency_s"] == pytest.approx(STAMPS[-1] - 3.0, abs=1e-9)
     assert metrics["oracle_regret"] == 1.0 and metrics["oracle_best_index"] == 2.0
-    assert metrics["lost_fraction"] == pytest.approx(0.7) and metrics["lost_per_occluded_s"] == pytest.approx(1.0)
+    assert metrics["lost_fraction"] == pytest.approx(0.7) and metrics["lost_per_occluded"] == pytest.approx(1.0)
     assert metrics["oracle_agreement"] == 0.0  # the oracle always preferred back
 
 
@@ -133,12 +132,22 @@ def test_a_second_occlusion_of_the_new_main_view_owes_a_second_handover() -> Non
     assert stuck["second_switch_latency_s"] == pytest.approx(STAMPS[-1] - 6.0)
 
 
+def test_a_switch_long_after_the_occlusion_ended_is_no_handover() -> None:
+    # Front occluded from 3 s to 5 s; a change at 8 s, 3 s after the end (false_window_s 2): false, not made.
+    metrics = switch_metrics(timeline(blocks={"front": (3.0, 5.0)}, switches={8.0: "back"}))
+    assert metrics["handovers_owed"] == 1.0 and metrics["handovers_made"] == 0.0 and metrics["switched"] == 0.0
+    assert metrics["false_switches"] == 1.0
+    assert metrics["lost_per_occluded"] == 1.0  # stayed on front all through the occlusion
+    in_time = switch_metrics(timeline(blocks={"front": (3.0, 5.0)}, switches={6.5: "back"}))
+    assert in_time["handovers_made"] == 1.0 and in_time["false_switches"] == 0.0
+
+
 def test_views_that_all_lose_together_owe_nothing() -> None:
     # Turning in place: every view's score collapses at once; none is worse than another by the margin.
     tl = timeline(blocks={name: (3.0, 10.0) for name in CAMERAS})
     assert not deficient(tl)[:, frame_at(3.0):].any()
     metrics = switch_metrics(tl)
-    assert metrics["occluded"] == 0.0 and metrics["lost_fraction"] == 0.0
+    assert metrics["occluded"] == 0.0 and metrics["lost_fraction"] == 0.0 and metrics["lost_per_occluded"] == 0.0
 
 
 def test_a_view_that_is_poorer_but_within_the_margins_is_not_deficient() -> None:
@@ -161,17 +170,13 @@ def test_the_oracle_follower_leaves_a_deficient_view_at_once() -> None:
 def test_inconsistent_series_are_rejected() -> None:
     tl = timeline()
     with pytest.raises(ValueError, match="entries"):
-        SwitchTimeline(STAMPS, tl.main_camera[:-1], tl.blocked, tl.oracle_score, tl.static_fraction,
-                       tl.dynamic_fraction, "front", CAMERAS)
+        SwitchTimeline(STAMPS, tl.main_camera[:-1], tl.blocked, tl.oracle_score, "front", CAMERAS)
     with pytest.raises(ValueError, match="among"):
-        SwitchTimeline(STAMPS, tl.main_camera, tl.blocked, tl.oracle_score, tl.static_fraction,
-                       tl.dynamic_fraction, "down", CAMERAS)
+        SwitchTimeline(STAMPS, tl.main_camera, tl.blocked, tl.oracle_score, "down", CAMERAS)
     with pytest.raises(ValueError, match="increasing"):
-        SwitchTimeline(STAMPS[::-1], tl.main_camera, tl.blocked, tl.oracle_score, tl.static_fraction,
-                       tl.dynamic_fraction, "front", CAMERAS)
+        SwitchTimeline(STAMPS[::-1], tl.main_camera, tl.blocked, tl.oracle_score, "front", CAMERAS)
     with pytest.raises(ValueError, match="lacks"):
-        SwitchTimeline(STAMPS, tl.main_camera, tl.blocked, {"front": tl.oracle_score["front"]}, tl.static_fraction,
-                       tl.dynamic_fraction, "front", CAMERAS)
+        SwitchTimeline(STAMPS, tl.main_camera, tl.blocked, {"front": tl.oracle_score["front"]}, "front", CAMERAS)
 
 
 def test_segment_agreement_reproduces_the_papers_counts() -> None:
