@@ -47,7 +47,8 @@ def test_set_values_become_yaml_overrides() -> None:
     assert api.set_to_overrides({"a.b": 1, "c": "x y", "d": {"k": 125}, "e": [1, 2], "f": 0.5, "g": None,
                                  "h": True}) == ["a.b=1", "c=x y", "d={k: 125}", "e=[1, 2]", "f=0.5", "g=null",
                                                  "h=true"]
-    spec = rigbench.load("camera_switch/static_block", set={"rig.units": ["front", "back"], "duration_s": 2.5,
+    spec = rigbench.load("camera_switch/static_block", set={"rig.units": ["front", "back"],
+                                                            "rig.depth_units": ["front", "back"], "duration_s": 2.5,
                                                             "selection.params.v_min_px": 1.5,
                                                             "people.persons[0].start_s": 0.5})
     assert list(spec.rig.units) == ["front", "back"] and spec.duration_s == 2.5

@@ -54,6 +54,11 @@ def test_the_velocity_map_switches_to_the_oracles_camera(runs) -> None:
     assert float(switch["dynamic_fraction/front/left"]) > 0.5  # the front view really is covered then
     for png in ("histograms.png", "selection_timeline.png"):
         assert (folder / png).stat().st_size > 5_000
+    # The localiser the switch serves ran on the three camera sequences; the robot stands, so every estimate stays
+    # within millimetres of the true pose, and the trajectories are on disk for evo.
+    for name in ("vo_ate_m", "vo_ate_keep_main_m", "vo_ate_oracle_m", "odom_ate_m"):
+        assert 0.0 <= m[name] < 0.01, name
+    assert all((folder / f"localiser_{t}.tum").is_file() for t in ("method", "keep_main", "oracle", "odom", "truth"))
 
 
 def test_keep_main_scores_worse_than_both_papers_methods(runs) -> None:
