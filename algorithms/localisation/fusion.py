@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import chi2
 
-from rigbench.algorithms.localisation.visual_odometry import FrameToFrameVo, Mat, VoParams, planar, se2_matrix
+from rigbench.algorithms.localisation.visual_odometry import FrameToFrameVo, Mat, VoParams, planar
 from rigbench.algorithms.types import CameraCalibration, Frame, OdometryReading, Pose2D
 
 

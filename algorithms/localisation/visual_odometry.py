@@ -6,12 +6,12 @@ outrun the search window), and the current camera pose is solved with cv2.solveP
 base motion through the calibration's T_base_camera and is kept planar (x, y, yaw): the robot drives on a floor.
 
 Why this and not Open3D's RGB-D odometry: measured on the first 95 frames of the front camera of
-camera_switch/dynamic_forward (0.3 m/s, 18 Hz: 15 mm a frame) at 320 x 240 with noisy Guidance depth, single-threaded
+camera_switch/dynamic_forward (0.3 m/s, 18 Hz: 16.7 mm a frame) at 320 x 240 with noisy Guidance depth, single-threaded
 OpenCV on this project's 2-core machine: this pipeline took 4.4 ms a frame (corners 1.6 ms, LK about 2 ms, RANSAC
 and refinement under 1 ms) with 0.5 mm RMS translation error and 0.26 mrad yaw error per frame;
 `o3d.pipelines.odometry.compute_rgbd_odometry` took 89 ms a frame with the hybrid term (1.6 mm, 0.93 mrad) and 87 ms
 with the colour term (0.8 mm, 0.48 mrad). A run has about 300 frames and three localisers: only the OpenCV one fits.
-Found there too: the VO under-reads forward motion by about 2.5 % (0.4 mm of 15 mm a frame, ideal depth as well as
+Found there too: the VO under-reads forward motion by about 2.4 % (0.4 mm of 16.7 mm a frame, ideal depth as well as
 noisy): a third of the LK tracks, most of them on the floor near the bottom of the image, are 0.1 - 1 px off yet
 inside RANSAC's threshold (the same corners moved by the true motion give the motion exactly).
 

@@ -153,7 +153,9 @@ def depth_streams(frames: int, seed: int, depth_m: float = 2.0) -> tuple[CameraC
     depth = np.full((HEIGHT_PX, WIDTH_PX), depth_m, np.float32)
     out = []
     for k in range(frames):
-        view = cv2.warpAffine(canvas, np.float32([[1, 0, shift_px * k], [0, 1, 0]]), (WIDTH_PX, HEIGHT_PX))
+        # dst(x) = canvas(x + shift k): the wall slides left across the image, as for a base moving right
+        view = cv2.warpAffine(canvas, np.float32([[1, 0, shift_px * k], [0, 1, 0]]), (WIDTH_PX, HEIGHT_PX),
+                              flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP)
         view += rng.normal(0.0, NOISE_SIGMA_GREY, view.shape).astype(np.float32)
         out.append(Frame(k, k / RATE_HZ, "front", intrinsics, np.clip(view, 0, 255).astype(np.uint8), depth.copy()))
     return calibration, out

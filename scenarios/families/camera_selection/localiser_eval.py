@@ -99,8 +99,9 @@ class LocaliserTracks:
 
     def metrics(self) -> dict[str, float]:
         """vo_ate_m (the method track), vo_ate_<track>_m for the others, odom_ate_m (wheels alone),
-        vo_used_fraction and vo_gated_fraction (the method track, else the first). NaN for a track with under
-        two samples."""
+        vo_used_fraction and vo_gated_fraction (the method track, else the first). An ATE is NaN for a track
+        with under two samples and a fraction for one with none: the gate never passes a NaN (it reports it), and
+        every camera-switch scenario delivers the initial main camera and the wheels at every tick."""
         out: dict[str, float] = {}
         for track in self.track_names:
             stamps, T_true, T_est = self._trajectory(track)

@@ -233,14 +233,18 @@ def handovers(timeline: SwitchTimeline, params: SwitchParams = SwitchParams(),
     while k < timeline.frames:
         onset = next(((max(a, k), b) for a, b in runs[main] if b >= k), None)
         next_change = next((j for j in changes if j >= k), None)
-        if onset is None:
-            break
-        if next_change is not None and next_change < onset[0]:
-            main, k = timeline.main_camera[next_change], next_change + 1
+        if onset is None or (next_change is not None and next_change < onset[0]):
+            if next_change is None:  # no occlusion of main is left, and main never changes again
+                break
+            main, k = timeline.main_camera[next_change], next_change + 1  # follow the method to its new main
             continue
-        # A change long after the occlusion ended is no hand-over of it (count_false_switches judges it).
-        late = next_change is not None and t[next_change] > t[onset[1]] + params.false_window_s + _STAMP_EPS_S
-        out.append(Handover(main, onset[0], onset[1], None if late else next_change))
+        if next_change is not None and t[next_change] > t[onset[1]] + params.false_window_s + _STAMP_EPS_S:
+            # A change long after the occlusion ended is no hand-over of it (count_false_switches judges it): the
+            # occlusion was not answered, and main's next occlusion may be the one that change answers.
+            out.append(Handover(main, onset[0], onset[1], None))
+            k = onset[1] + 1
+            continue
+        out.append(Handover(main, onset[0], onset[1], next_change))
         if next_change is None:
             break
         main, k = timeline.main_camera[next_change], next_change + 1

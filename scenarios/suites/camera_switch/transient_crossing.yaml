@@ -3,9 +3,10 @@ name: camera_switch/transient_crossing
 description: |
   Paper 000's velocity map must tell a blocked view from a passing one. The PatrolBot stands in the lab with the front
   camera as its main view; two people cross in front of it at walking pace, one 0.5 m in front of the lens, later one
-  1.0 m in front, going the other way. Each crossing covers part of the view for well under a second (see the
-  comments), shorter than the oracle's 1 s of persistence and than the method's 2 s queue (NF = 36 frames), and the
-  front view is as good as before once they have passed. No hand-over is owed: a method that switches is wrong.
+  1.0 m in front, going the other way. The near crossing covers the view for about 0.8 s, shorter than the oracle's 1 s of
+  persistence; the far one is in view for 1.5 s but covers a third of it at most, so the view never loses half its
+  score (see the comments); both are shorter than the method's 2 s queue (NF = 36 frames), and the front view is as
+  good as before once they have passed. No hand-over is owed: a method that switches is wrong.
 tags: [camera_switch, paper000]
 duration_s: 14
 seed: 0

@@ -142,6 +142,21 @@ def test_a_switch_long_after_the_occlusion_ended_is_no_handover() -> None:
     assert in_time["handovers_made"] == 1.0 and in_time["false_switches"] == 0.0
 
 
+def test_a_late_change_answers_the_next_occlusion_and_a_false_switch_is_followed() -> None:
+    # Front occluded 3-5 s and again 8-10 s; the change at 8.5 s is late for the first, a hand-over of the second.
+    twice = timeline(blocks={"front": (3.0, 5.0)}, switches={8.5: "back"})
+    scores = {c: np.array(v) for c, v in twice.oracle_score.items()}
+    scores["front"][frame_at(8.0):frame_at(10.0)] = 0.0
+    tl = SwitchTimeline(STAMPS, twice.main_camera, twice.blocked, scores, "front", CAMERAS)
+    m = switch_metrics(tl)
+    assert m["handovers_owed"] == 2.0 and m["handovers_made"] == 1.0 and m["false_switches"] == 0.0
+    assert m["second_switch_latency_s"] == pytest.approx(0.5)
+    # A false switch to back before anything happened, then back is occluded: that occlusion is owed and answered.
+    follow = switch_metrics(timeline(blocks={"back": (4.0, 10.0)}, switches={2.0: "back", 5.0: "left"}))
+    assert follow["false_switches"] == 1.0 and follow["handovers_owed"] == follow["handovers_made"] == 1.0
+    assert follow["switch_latency_s"] == pytest.approx(1.0)
+
+
 def test_views_that_all_lose_together_owe_nothing() -> None:
     # Turning in place: every view's score collapses at once; none is worse than another by the margin.
     tl = timeline(blocks={name: (3.0, 10.0) for name in CAMERAS})
