@@ -12,7 +12,7 @@ from rigbench.algorithms.localisation.visual_odometry import planar, se2_matrix
 from rigbench.algorithms.types import Observation, Pose2D
 from rigbench.scenarios.families.camera_selection.localiser_eval import LocaliserTracks
 from rigbench.scenarios.families.camera_selection.localiser_metrics import localiser_metric_defs
-from tests.algorithms.test_visual_odometry import CAL, PlaneWorld, odometry
+from tests.algorithms.plane_world import CAL, PlaneWorld, odometry
 
 N = 14
 
