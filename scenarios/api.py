@@ -86,22 +86,27 @@ def load(scenario: str | Path, set: Mapping[str, Any] | None = None, *,  # noqa:
     return load_file(str(scenario), [*overrides, *set_to_overrides(set)], allow_plugins=plugins)
 
 
-def check_outputs(out: str | Path | None = None, rerun: str | Path | None = None, *, force: bool = False) -> None:
-    """Refuse, before anything is simulated, an output folder or recording that cannot be used (a file where a
-    folder is needed, not writable, not empty unless force). Raises OutputPathError (a RigbenchError)."""
+def check_outputs(out: str | Path | None = None, rerun: str | Path | None = None, *, force: bool = False,
+                  cache: str | Path | None = None) -> None:
+    """Refuse, before anything is simulated, an output folder, recording or stream cache folder that cannot be used
+    (a file where a folder is needed, not writable, not empty unless force). Raises OutputPathError (a
+    RigbenchError)."""
     from rigbench.scenarios.outputs import check_output_dir, check_output_file
 
     if out is not None:
         check_output_dir(Path(out), force=force)
     if rerun is not None:
         check_output_file(Path(rerun), option="--rerun", force=force)
+    if cache is not None:
+        check_output_dir(Path(cache), option="--cache", force=force)
 
 
 def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out: str | Path | None = None,
         rerun: str | Path | None = None, set: Mapping[str, Any] | None = None,  # noqa: A002
         overrides: Sequence[str] = (), force: bool = False, timeout: float | None = None, plugins: bool = True,
         parameters: Mapping[str, Any] | None = None, scenario_file: str | Path | None = None,
-        progress: Callable[[float, float, float], None] | None = None) -> RunResult:
+        progress: Callable[[float, float, float], None] | None = None, cache: str | Path | None = None,
+        from_cache: str | Path | None = None) -> RunResult:
     """Run one scenario (a spec from `load`, or a name or file loaded with `set` / `overrides`) and return its
     RunResult: `.status` ("passed", "failed", "error"), `.metrics`, `.criteria`, `.frames`, `.exit_code`,
     `.to_json()` (the metrics.json document).
@@ -110,8 +115,11 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
     staging folder; `rerun` a Rerun recording (.rrd). Outputs are checked before the world is built. `timeout`
     (seconds of wall time, checked in the run's loop) stops the run and records it as an error. `parameters` are recorded in
     the result (default: `set`, or the "key=value" overrides). `progress(sim_s, duration_s, wall_s)` is called as the
-    run goes (every half second of sim time). Raises RigbenchError on bad input only: a run that
-    fails is a result with status "error" (`.error`, `.traceback`)."""
+    run goes (every half second of sim time). `cache` (a new or empty folder; force: replace one) also stores the
+    run's observation stream and the scorer's truth; `from_cache` runs the host and the scorer on such a stream
+    instead of rendering, and refuses (CacheError, naming every field that differs) one made from another scene,
+    rig, seed, people script or sensor setting (scenarios/stream_cache.py documents the format). Raises
+    RigbenchError on bad input only: a run that fails is a result with status "error" (`.error`, `.traceback`)."""
     from rigbench.scenarios.spec import ScenarioSpec
 
     from rigbench.scenarios.loader import resolve
@@ -125,14 +133,23 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
         scenario_file = scenario_file or resolve(str(spec_or_name))
     if parameters is None:
         parameters = {**dict(s.split("=", 1) for s in overrides if "=" in s), **dict(set or {})}
-    check_outputs(out, rerun, force=force)
+    if cache is not None and from_cache is not None:
+        raise ScenarioError("--cache", "--from-cache", "give one of them: a replay records nothing new")
+    check_outputs(out, rerun, force=force, cache=cache)
     from rigbench.scenarios import runner  # the simulator is imported only for valid input
 
     rerun_path = Path(rerun) if rerun is not None else None
+    reader = None
+    if from_cache is not None:
+        from rigbench.scenarios.stream_cache import StreamReader
+
+        reader = StreamReader(Path(from_cache))
+        runner.check_cache(spec, seed, reader, rerun_path=rerun_path)
+    streams = dict(cache=Path(cache) if cache is not None else None, from_cache=reader)
     if out is None:
         return runner.run(spec, seed=seed, out_dir=None, rerun_path=rerun_path, parameters=dict(parameters),
                           timeout_s=timeout, scenario_file=Path(scenario_file) if scenario_file else None,
-                          progress=progress)
+                          progress=progress, **streams)
     from rigbench.scenarios.outputs import staged_dir
 
     with staged_dir(Path(out)) as stage:
@@ -142,7 +159,7 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
             rerun_path = stage / rerun_path.resolve().relative_to(Path(out).resolve())
         return runner.run(spec, seed=seed, out_dir=stage, rerun_path=rerun_path, parameters=dict(parameters),
                           timeout_s=timeout, scenario_file=Path(scenario_file) if scenario_file else None,
-                          progress=progress)
+                          progress=progress, **streams)
 
 
 def scenarios(tag: str | None = None, *, plugins: bool = False) -> list[dict[str, Any]]:

@@ -149,6 +149,12 @@ def run_cmd(
                                            "null) on stdout; the table goes to stderr")] = False,
     profile: Annotated[bool, typer.Option("--profile", help="also print where the run's wall time went, by stage "
                                           "(metrics.json holds it too: stages_s)")] = False,
+    cache: Annotated[Optional[Path], typer.Option("--cache", help="also store the observation stream and the "
+                                                  "scorer's truth in this new or empty folder")] = None,
+    from_cache: Annotated[Optional[Path], typer.Option("--from-cache", help="run the method and the scorer on a "
+                                                       "folder --cache wrote, without rendering (refused, exit 2, "
+                                                       "if it was made from another scene, rig, seed or people)")]
+    = None,
 ) -> None:
     from rigbench.scenarios import api
 
@@ -159,18 +165,24 @@ def run_cmd(
     seed = spec.seed if seed is None else seed
     out = out or Path("out/runs") / spec.name / f"seed_{seed}"
     try:  # every output is checked before the world is built: a bad path costs no simulation
-        api.check_outputs(out, rerun, force=force)
+        api.check_outputs(out, rerun, force=force, cache=cache)
+        if cache is not None and from_cache is not None:
+            raise ScenarioError("--cache", "--from-cache", "give one of them: a replay records nothing new")
     except ScenarioError as exc:
         _bad_input(exc)
-    console.print(f"running [bold]{spec.name}[/] seed {seed}: {spec.duration_s:g} s of sim time")
+    source = f" from the stream cache {from_cache}" if from_cache is not None else ""
+    console.print(f"running [bold]{spec.name}[/] seed {seed}: {spec.duration_s:g} s of sim time{source}")
     from rigbench.scenarios.loader import resolve
 
     from rigbench.scenarios.run_progress import RunProgress
 
     with RunProgress(f"{spec.name} seed {seed}") as progress:  # a bar on a terminal only, never in CI logs
-        result = api.run(spec, seed=seed, out=out, rerun=rerun, force=force, timeout=timeout, parameters=dict(
-            s.split("=", 1) for s in (set_ or [])), scenario_file=resolve(scenario),
-            progress=progress)  # through a staging folder
+        try:
+            result = api.run(spec, seed=seed, out=out, rerun=rerun, force=force, timeout=timeout, parameters=dict(
+                s.split("=", 1) for s in (set_ or [])), scenario_file=resolve(scenario),
+                progress=progress, cache=cache, from_cache=from_cache)  # through a staging folder
+        except ScenarioError as exc:  # a stream cache that cannot serve this run, found before any simulation
+            _bad_input(exc)
     tables = _out(json_out)
     table = Table("metric", "value", title=f"{spec.name} (seed {seed}): {result.status}")
     for k, v in result.metrics.items():
@@ -190,7 +202,9 @@ def run_cmd(
         wrote.append(str(rerun))
     elif rerun is not None:
         console.print(f"[yellow]no complete recording:[/] the run failed before {rerun} was finished")
-    console.print(f"wrote {' and '.join(wrote)}")
+    if cache is not None and result.status != "error":
+        wrote.append(f"the stream cache {cache}")
+    console.print(f"wrote {', '.join(wrote[:-1]) + ' and ' if len(wrote) > 1 else ''}{wrote[-1]}")
     if json_out:
         _print_json(result.to_json())
     raise typer.Exit(result.exit_code)
@@ -381,6 +395,41 @@ def bench_batch_cmd(
         console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     _report(result, json_out)
+
+
+@bench_app.command("cache")
+def bench_cache_cmd(
+    json_out: Annotated[bool, typer.Option("--json", help="print the result as JSON")] = False,
+    scenario: Annotated[str, typer.Option(help="scenario to record once and sweep")] = "camera_switch/static_block",
+    param: Annotated[str, typer.Option(help="the field to sweep (as --set takes it)")] = "selection.params.v_min_px",
+    values: Annotated[str, typer.Option(help="comma-separated values (default: 10 from 0.5 to 2.75)")] = "",
+) -> None:
+    """A parameter sweep from a stream cache against the same sweep run live: speed-up, same metrics."""
+    from rigbench.scenarios.bench_cache import DEFAULT_VALUES, bench_cache
+
+    try:
+        points = tuple(float(v) for v in values.split(",")) if values else DEFAULT_VALUES
+    except ValueError:
+        _bad_input(ScenarioError("--values", "values", f"expected numbers separated by commas, got {values!r}"))
+    try:
+        _load_or_exit(scenario, [f"{param}={points[0]}"])
+        result = bench_cache(scenario=scenario, param=param, values=points)
+    except ScenarioError as exc:
+        _bad_input(exc)
+    _report(result, json_out)
+
+
+@bench_app.command("scenario")
+def bench_scenario_cmd(
+    scenario: Annotated[str, typer.Argument(help="scenario name or YAML file, at its own settings")],
+    json_out: Annotated[bool, typer.Option("--json", help="print the result as JSON")] = False,
+    seed: Annotated[Optional[int], typer.Option(min=0, max=2**32 - 1, help="seed (default: the file's)")] = None,
+) -> None:
+    """One scenario's parts apart: a live run, then its method and scorer alone on a stream cache of it."""
+    from rigbench.scenarios.bench_cache import bench_scenario
+
+    _load_or_exit(scenario, [])
+    _report(bench_scenario(scenario, seed=seed), json_out)
 
 
 def _report(result: dict, json_out: bool) -> None:

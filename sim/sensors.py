@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from rigbench.algorithms.types import CameraCalibration, Frame, Observation, RangeScan
+from rigbench.algorithms.types import CameraCalibration, Frame, Observation, Pose2D, RangeScan
 from rigbench.sim import depth as depth_models
 from rigbench.sim.cameras import CameraSpec
 from rigbench.sim.conventions import intrinsics_from_fovy
@@ -76,7 +76,9 @@ def offscreen_size_for(rig: RigConfig | None, cameras: Sequence[CameraSpec]) -> 
 
 
 class SensorSuite:
-    def __init__(self, world: World, sensors: SensorConfig, *, scenario: str, seed: int) -> None:
+    def __init__(self, world: World, sensors: SensorConfig, *, scenario: str, seed: int, render: bool = True) -> None:
+        """render=False builds no renderer (and no GL context): a replay from a stream cache needs the suite's
+        calibration, names and geom classes, never a frame."""
         self.world = world
         self.config = sensors
         dt = world.model.opt.timestep
@@ -89,7 +91,7 @@ class SensorSuite:
         self._rngs = {name: rng_for(scenario, seed, name) for name in self._cameras}
         self._classes = GeomClasses(world.model, world.names.robot)
         requests = [c.request for c in self._cameras.values()]
-        self.renderer = TiledRenderer(world.model, requests) if requests else None
+        self.renderer = TiledRenderer(world.model, requests) if requests and render else None
         self._odom_rate = Rate(sensors.odometry_rate_hz, dt)
         self._encoders = self._integrator = None
         self.robot_spec = ROBOT_SPECS[world.config.robot] if world.config.robot else None
@@ -253,17 +255,30 @@ class SensorSuite:
               image_clean: dict[str, np.ndarray] | None = None) -> Truth:
         world = self.world
         has_robot = world.names.base_body is not None
-        return Truth(
+        return self._truth(
             stamp_s=world.time_s, tick=step,
             T_world_base=world.T_world_base() if has_robot else None,
             base_pose=world.base_pose2d() if has_robot else None,
             T_world_camera=camera_poses(world.model, world.data,
                                         {c: world.names.cameras[c] for c in self._cameras}),
             segmentation=segmentation,
-            visibility={name: self._classes.visibility(seg) for name, seg in segmentation.items()},
             T_world_object=free_body_poses(world.model, world.data, world.names.robot),
-            depth_m=depth_m or {}, image_clean=image_clean or {},
-            static_mask={name: self._classes.static_mask(seg) for name, seg in segmentation.items()})
+            depth_m=depth_m or {}, image_clean=image_clean or {})
+
+    def replayed_truth(self, doc: dict) -> Truth:
+        """Truth as a stream cache holds it (scenarios/stream_cache.py: arrays decoded), with the visibility and
+        static masks derived from its segmentation exactly as a live capture derives them."""
+        pose = doc["base_pose"]
+        return self._truth(stamp_s=doc["stamp_s"], tick=doc["tick"], T_world_base=doc["T_world_base"],
+                           base_pose=None if pose is None else Pose2D(*pose), T_world_camera=doc["T_world_camera"],
+                           segmentation=doc["segmentation"], T_world_object=doc["T_world_object"],
+                           depth_m=doc["depth_m"], image_clean=doc["image_clean"])
+
+    def _truth(self, *, segmentation: dict[str, np.ndarray], **fields) -> Truth:
+        return Truth(segmentation=segmentation,
+                     visibility={name: self._classes.visibility(seg) for name, seg in segmentation.items()},
+                     static_mask={name: self._classes.static_mask(seg) for name, seg in segmentation.items()},
+                     **fields)
 
     @property
     def classes(self) -> GeomClasses:
