@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import cv2
 import mujoco
 import numpy as np
 import rerun as rr
@@ -97,6 +98,30 @@ def _aabb(xpos: np.ndarray, xmat: np.ndarray, half: np.ndarray) -> tuple[np.ndar
     """Axis-aligned bounds of a box of half sizes `half` (in its own frame) at xpos with rotation xmat."""
     extent = np.abs(np.asarray(xmat, dtype=np.float64).reshape(3, 3)) @ np.asarray(half, dtype=np.float64)
     return xpos - extent, xpos + extent
+
+
+# OpenCV's encoders, not Rerun's `.compress()` (Pillow): measured here on 640 x 480 frames, JPEG 1.1 ms against
+# 21 ms and 16-bit PNG at level 1 28 ms against 144 ms at Pillow's level 6, for files the viewer decodes alike.
+JPEG_QUALITY = 85
+PNG_LEVEL = 1
+
+
+def encoded_image(image: np.ndarray) -> rr.EncodedImage:
+    """A grey or RGB uint8 frame as a JPEG for the recording."""
+    bgr = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_RGB2BGR)
+    ok, jpeg = cv2.imencode(".jpg", bgr, [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
+    if not ok:
+        raise RuntimeError(f"OpenCV could not encode a {image.shape} image as JPEG")
+    return rr.EncodedImage(contents=jpeg.tobytes(), media_type="image/jpeg")
+
+
+def encoded_depth(depth_m: np.ndarray) -> rr.EncodedDepthImage:
+    """Depth in metres as a lossless 16-bit PNG of millimetres (the viewer's depth scale: meter=1000)."""
+    depth_mm = np.minimum(np.rint(depth_m * 1000.0), 65535).astype(np.uint16)
+    ok, png = cv2.imencode(".png", depth_mm, [cv2.IMWRITE_PNG_COMPRESSION, PNG_LEVEL])
+    if not ok:
+        raise RuntimeError(f"OpenCV could not encode a {depth_m.shape} depth image as PNG")
+    return rr.EncodedDepthImage(png.tobytes(), media_type="image/png", meter=1000.0)
 
 
 class Recording:
@@ -227,11 +252,9 @@ class Recording:
             path = f"/world/cameras/{name}"
             rec.log(path, rr.Transform3D(translation=T[:3, 3], mat3x3=T[:3, :3]))
             # Compressed on the way in: raw frames of a 60 s run would fill about a gigabyte.
-            rec.log(f"{path}/image", rr.Image(frame.image, color_model="L" if frame.is_grey else "RGB").compress(
-                jpeg_quality=85))
+            rec.log(f"{path}/image", encoded_image(frame.image))
             if frame.depth_m is not None and (n // self._every) % self._depth_every == 0:
-                depth_mm = np.minimum(np.rint(frame.depth_m * 1000.0), 65535).astype(np.uint16)
-                rec.log(f"{path}/depth", rr.DepthImage(depth_mm, meter=1000.0).compress())
+                rec.log(f"{path}/depth", encoded_depth(frame.depth_m))
             seg = truth.segmentation.get(name)
             if seg is not None and (n // self._every) % self._seg_every == 0:
                 rec.log(f"{path}/segmentation", rr.SegmentationImage((seg + 1).astype(np.uint16), opacity=0.4))

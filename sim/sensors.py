@@ -7,8 +7,10 @@ and the Truth of the same instant (what only the simulator knows), separately.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,6 +28,10 @@ from rigbench.sim.robot_spec import ROBOT_SPECS
 from rigbench.sim.schedule import Rate
 from rigbench.sim.seeding import rng_for
 from rigbench.sim.world import World
+
+
+# Sensor models run in this many threads at most (this machine's two cores; more would only contend).
+SENSOR_MODEL_THREADS = 2
 
 
 @dataclass(frozen=True, slots=True)
@@ -118,6 +124,9 @@ class SensorSuite:
         # Wall seconds spent in capture(), by stage: drawing and reading back, the noise and depth models, the rest
         # (encoders, ranges, truth). The runner reports them per run (metrics.json `stages_s`).
         self.seconds: dict[str, float] = {"render": 0.0, "sensor_models": 0.0, "sensors_other": 0.0}
+        # Threads for the per-camera noise models (numpy and OpenCV release the GIL in them); none on one core.
+        self._pool_size = min(SENSOR_MODEL_THREADS, os.cpu_count() or 1)
+        self._pool: ThreadPoolExecutor | None = None
 
     # -- construction -------------------------------------------------------------------------------------------
     def _add_rig(self, rig: RigConfig, dt: float, sensors: SensorConfig) -> None:
@@ -197,9 +206,8 @@ class SensorSuite:
             self.seconds["render"] += t_rendered - t0
             t0 = t_rendered
             views = {n: by_camera[self._cameras[n].request.camera] for n in due}
-            # Right cameras first, so stereo matching runs on the same noisy images the robot receives.
-            for name in sorted(due, key=lambda n: not n.endswith("/right")):
-                frames[name] = self._frame(name, views, frames, step, stamp)
+            self._models(due, views, frames, step, stamp)
+            for name in due:
                 if views[name].segmentation is not None:
                     segmentation[name] = views[name].segmentation
                 if self.config.truth_depth:
@@ -224,6 +232,24 @@ class SensorSuite:
         truth = self.truth(step, segmentation, true_depth, clean) if (frames or odometry) else None
         self.seconds["sensors_other"] += time.perf_counter() - t0
         return obs, truth
+
+    def _models(self, due: list[str], views: dict, frames: dict[str, Frame], step: int, stamp: float) -> None:
+        """The sensor models of every due camera into `frames`, cameras in parallel: each draws from its own
+        generator (and depth.py's per-thread scratch), so the numbers do not depend on the thread that runs them.
+        Cameras that block-match against their stereo partner's noisy image wait for the partners first."""
+        partnered = {name for name in due if self._cameras[name].depth_model == "stereo"}
+        made: dict[str, Frame] = {}
+        for wave in ([n for n in due if n not in partnered], [n for n in due if n in partnered]):
+            if len(wave) < 2 or self._pool_size < 2:
+                for name in wave:
+                    made[name] = self._frame(name, views, made, step, stamp)
+                continue
+            if self._pool is None:
+                self._pool = ThreadPoolExecutor(self._pool_size, thread_name_prefix="sensor-models")
+            made.update(zip(wave, self._pool.map(lambda n: self._frame(n, views, made, step, stamp), wave)))
+        # The observation lists right cameras first, then the others in rig order (as the models once ran).
+        for name in sorted(due, key=lambda n: not n.endswith("/right")):
+            frames[name] = made[name]
 
     def _frame(self, name: str, views: dict, delivered: dict[str, Frame], step: int, stamp: float) -> Frame:
         cam = self._cameras[name]
@@ -285,6 +311,9 @@ class SensorSuite:
         return self._classes
 
     def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
         if self.renderer is not None:
             self.renderer.close()
             self.renderer = None

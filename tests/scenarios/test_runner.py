@@ -8,6 +8,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from rigbench.scenarios.loader import load
@@ -102,3 +103,37 @@ def test_the_wall_time_is_accounted_for_by_stage(short_spec, tmp_path: Path) -> 
     # The stages are measured inside the run, so together they cannot exceed it; rendering happened and took time.
     assert sum(stages.values()) <= result.wall_s + 1e-3 and stages["render"] > 0 and stages["physics"] > 0
     assert json.loads((tmp_path / "run" / "metrics.json").read_text())["stages_s"] == stages
+
+
+
+@pytest.mark.parametrize("depth_model", ["noisy", "stereo"])
+def test_sensor_models_in_threads_give_the_frames_of_one_thread(monkeypatch, depth_model: str) -> None:
+    import rigbench.sim.sensors as sensors
+    from rigbench.scenarios.build import build_world, sensor_config
+
+    spec = load("drive/office_loop", SHORT + [f"rig.depth_model={depth_model}", "rig.depth_units=[front, back]"])
+
+    def capture(threads: int) -> list:
+        monkeypatch.setattr(sensors, "SENSOR_MODEL_THREADS", threads)
+        world = build_world(spec, 2).world
+        suite = sensors.SensorSuite(world, sensor_config(spec), scenario=spec.name, seed=2)
+        try:
+            out = []
+            for step in range(60):  # 0.12 s: several rig ticks
+                obs, _ = suite.capture(step)
+                out.append([(name, f.image.copy(), None if f.depth_m is None else f.depth_m.copy())
+                            for name, f in obs.frames.items()])
+                world.step()
+            return out
+        finally:
+            suite.close()
+
+    threaded, single = capture(2), capture(1)
+    assert sum(len(t) for t in threaded) > 10
+    for a, b in zip(threaded, single, strict=True):
+        assert [n for n, _, _ in a] == [n for n, _, _ in b]  # the same frames, in the same order
+        for (_, image_a, depth_a), (_, image_b, depth_b) in zip(a, b):
+            assert np.array_equal(image_a, image_b)
+            assert (depth_a is None) == (depth_b is None)
+            if depth_a is not None:
+                assert np.array_equal(depth_a, depth_b)
