@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -32,6 +33,24 @@ from rigbench.sim.world import World
 
 # Sensor models run in this many threads at most (this machine's two cores; more would only contend).
 SENSOR_MODEL_THREADS = 2
+
+
+class _Derived(Mapping):
+    """camera -> derive(segmentation[camera]), each computed when first read and kept."""
+
+    def __init__(self, segmentation: Mapping[str, np.ndarray], derive: Callable[[np.ndarray], Any]) -> None:
+        self._segmentation, self._derive, self._values = segmentation, derive, {}
+
+    def __getitem__(self, name: str) -> Any:
+        if name not in self._values:
+            self._values[name] = self._derive(self._segmentation[name])
+        return self._values[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._segmentation)
+
+    def __len__(self) -> int:
+        return len(self._segmentation)
 
 
 @dataclass(frozen=True, slots=True)
@@ -301,10 +320,10 @@ class SensorSuite:
                            depth_m=doc["depth_m"], image_clean=doc["image_clean"])
 
     def _truth(self, *, segmentation: dict[str, np.ndarray], **fields) -> Truth:
-        return Truth(segmentation=segmentation,
-                     visibility={name: self._classes.visibility(seg) for name, seg in segmentation.items()},
-                     static_mask={name: self._classes.static_mask(seg) for name, seg in segmentation.items()},
-                     **fields)
+        # Derived on first reading: a scorer that reads neither (or a recording that logs every 16th frame) does not
+        # pay about 1.5 ms per camera frame for them.
+        return Truth(segmentation=segmentation, visibility=_Derived(segmentation, self._classes.visibility),
+                     static_mask=_Derived(segmentation, self._classes.static_mask), **fields)
 
     @property
     def classes(self) -> GeomClasses:
