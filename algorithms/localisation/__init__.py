@@ -6,6 +6,6 @@ chi-square gate, re-initialised at each camera switch. numpy, scipy and OpenCV o
 """
 
 from rigbench.algorithms.localisation.fusion import FusedLocaliser, LocaliserEstimate
-from rigbench.algorithms.localisation.visual_odometry import FrameToFrameVo, VoIncrement, VoParams
+from rigbench.algorithms.localisation.visual_odometry import FrameToFrameVo, VoIncrement, VoParams, VoWorkShare
 
-__all__ = ["FrameToFrameVo", "FusedLocaliser", "LocaliserEstimate", "VoIncrement", "VoParams"]
+__all__ = ["FrameToFrameVo", "FusedLocaliser", "LocaliserEstimate", "VoIncrement", "VoParams", "VoWorkShare"]

@@ -31,9 +31,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import chi2
+from scipy.special import gammaincinv
 
-from rigbench.algorithms.localisation.visual_odometry import FrameToFrameVo, Mat, VoParams, planar
+from rigbench.algorithms.localisation.visual_odometry import FrameToFrameVo, Mat, VoParams, VoWorkShare, planar
 from rigbench.algorithms.types import CameraCalibration, Frame, OdometryReading, Pose2D
 
 
@@ -72,11 +72,15 @@ class FusedLocaliser:
     """Wheels + the main camera's VO. `reset(initial_pose)` first; then, in stamp order, `step_odometry` for every
     wheel reading and `step_frame` for every frame of the camera in use (another camera's frame = a switch)."""
 
-    def __init__(self, calibrations: Mapping[str, CameraCalibration], params: VoParams = VoParams()) -> None:
+    def __init__(self, calibrations: Mapping[str, CameraCalibration], params: VoParams = VoParams(),
+                 share: VoWorkShare | None = None) -> None:
+        """share: a VoWorkShare for localisers fed the same frames (visual_odometry.py), else None."""
         self.calibrations = dict(calibrations)
         self.params = params
-        self._gate_m2 = float(chi2.ppf(params.gate_probability, df=3))
-        self._vo = FrameToFrameVo(params)
+        # The chi-square quantile (3 dof) as scipy.stats.chi2.ppf computes it, 2 P^-1(3/2, p) with P the regularised
+        # lower incomplete gamma function, without importing scipy.stats (half a second).
+        self._gate_m2 = float(2.0 * gammaincinv(1.5, params.gate_probability))
+        self._vo = FrameToFrameVo(params, share)
         self.reset(Pose2D(0.0, 0.0, 0.0))
 
     def reset(self, initial_pose: Pose2D) -> None:

@@ -20,12 +20,17 @@ J the reprojection Jacobian (cv2.projectPoints) and sigma^2 the inliers' mean sq
 at `min_residual_px`, so a perfect synthetic fit is not taken as exact), carried to (x, y, yaw) of the base by a
 numerical Jacobian. More inliers and a smaller residual give a tighter covariance.
 
+Several VOs fed the same frames (the scorer's localisers on the cameras of several choices, scenarios/families/
+camera_selection/localiser_eval.py) can share one `VoWorkShare`: a frame's corners, and an increment between the same
+two frames with the same prior, are then computed once and given to each; every VO keeps its own reference.
+
 numpy and OpenCV only: no simulator, no ground truth.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import cv2
@@ -89,6 +94,62 @@ class VoIncrement:
     covariance: Mat | None = None
     reason: str = ""
 
+    def __post_init__(self) -> None:
+        # Read-only: a VoWorkShare hands one increment to several localisers.
+        for array in (self.delta, self.covariance):
+            if array is not None:
+                array.setflags(write=False)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class FrameFeatures:
+    """One frame as a VO reference: its grey image and, when it has depth and texture enough, its corners
+    (px: (N, 2) float32, OpenCV pixel centres) and their points in that camera (xyz: (N, 3), m); else both None."""
+
+    grey: npt.NDArray[np.uint8]
+    px: npt.NDArray[np.float32] | None = None
+    xyz: Mat | None = None
+
+
+class VoWorkShare:
+    """The per-frame work of several FrameToFrameVo (same VoParams) fed the same frames, done once.
+
+    A frame's features depend only on the frame and its camera's calibration, and an increment only on the
+    reference's features, the current frame, the calibration and the prior: VOs sharing this object take each
+    other's results where all of those are the same objects (and the prior the same bytes), so each VO gives exactly
+    what it gives alone. Only the latest frame of each camera is kept; the entries hold the objects they are keyed
+    by, so an identity cannot be reused while its entry lives."""
+
+    def __init__(self, params: VoParams = VoParams()) -> None:
+        self.params = params
+        self._features: dict[str, tuple[Frame, CameraCalibration, FrameFeatures]] = {}
+        # camera -> (current frame, {(id(reference), prior bytes): (reference, calibration, increment)})
+        self._increments: dict[str, tuple[Frame, dict[tuple[int, bytes | None],
+                                                      tuple[FrameFeatures, CameraCalibration, VoIncrement]]]] = {}
+
+    def features(self, frame: Frame, calibration: CameraCalibration,
+                 compute: Callable[[], FrameFeatures]) -> FrameFeatures:
+        entry = self._features.get(frame.camera)
+        if entry is not None and entry[0] is frame and entry[1] is calibration:
+            return entry[2]
+        features = compute()
+        self._features[frame.camera] = (frame, calibration, features)
+        return features
+
+    def increment(self, reference: FrameFeatures, frame: Frame, calibration: CameraCalibration, prior: Mat | None,
+                  compute: Callable[[], VoIncrement]) -> VoIncrement:
+        entry = self._increments.get(frame.camera)
+        if entry is None or entry[0] is not frame:
+            entry = (frame, {})
+            self._increments[frame.camera] = entry
+        key = (id(reference), None if prior is None else np.asarray(prior, np.float64).tobytes())
+        hit = entry[1].get(key)
+        if hit is not None and hit[0] is reference and hit[1] is calibration:
+            return hit[2]
+        increment = compute()
+        entry[1][key] = (reference, calibration, increment)
+        return increment
+
 
 def planar(T: Mat) -> Mat:
     """(x, y, yaw) of an SE(3) transform, dropping z, roll and pitch."""
@@ -113,14 +174,16 @@ def se2_matrix(delta: Mat) -> Mat:
 
 class FrameToFrameVo:
     """Visual odometry on one camera at a time: `reset(calibration)` chooses the camera; `step(frame, prior)` gives
-    the base motion since the previous frame and keeps the frame as the next reference when it has depth."""
+    the base motion since the previous frame and keeps the frame as the next reference when it has depth.
+    share: a VoWorkShare with the same params, to reuse the work of other VOs fed the same frames."""
 
-    def __init__(self, params: VoParams = VoParams()) -> None:
+    def __init__(self, params: VoParams = VoParams(), share: VoWorkShare | None = None) -> None:
+        if share is not None and share.params != params:
+            raise ValueError("a VoWorkShare serves VOs with its own params only")
         self.params = params
         self.calibration: CameraCalibration | None = None
-        self._ref_grey: npt.NDArray[np.uint8] | None = None
-        self._ref_px: npt.NDArray[np.float32] | None = None  # (N, 2) corners of the reference frame
-        self._ref_xyz: npt.NDArray[np.float64] | None = None  # (N, 3) their points in the reference camera, m
+        self._share = share
+        self._ref: FrameFeatures | None = None  # the reference frame, with corners
 
     def reset(self, calibration: CameraCalibration) -> None:
         """Use this camera from now on; the next frame only becomes the reference."""
@@ -128,63 +191,72 @@ class FrameToFrameVo:
         self._T_base_cam = np.asarray(calibration.T_base_camera, np.float64)
         self._T_cam_base = np.linalg.inv(self._T_base_cam)
         self._K = calibration.intrinsics.K
-        self._ref_grey = self._ref_px = self._ref_xyz = None
+        self._ref = None
 
     def step(self, frame: Frame, prior: Mat | None = None) -> VoIncrement:
         """The base motion from the reference frame to `frame` (prior: the expected (dx, dy, dyaw), e.g. the wheels'
         increment, which seeds the tracker). Then `frame` becomes the reference (none without depth)."""
-        if self.calibration is None or frame.camera != self.calibration.name:
+        calibration = self.calibration
+        if calibration is None or frame.camera != calibration.name:
             raise ValueError(f"frame of camera {frame.camera!r}, but the VO runs on "
-                             f"{None if self.calibration is None else self.calibration.name!r}: reset it first")
-        grey = frame.image if frame.is_grey else cv2.cvtColor(frame.image, cv2.COLOR_RGB2GRAY)
-        try:
-            if self._ref_grey is None:
-                return VoIncrement(False, 0, 0, math.nan, reason="no reference")
-            return self._solve(grey, prior)
-        finally:
-            self._set_reference(grey, frame.depth_m)
+                             f"{None if calibration is None else calibration.name!r}: reset it first")
+        share = self._share
+        current = (self._features(frame) if share is None
+                   else share.features(frame, calibration, lambda: self._features(frame)))
+        reference, self._ref = self._ref, (current if current.px is not None else None)
+        if reference is None:
+            return VoIncrement(False, 0, 0, math.nan, reason="no reference")
+        if share is None:
+            return self._solve(reference, current.grey, prior)
+        return share.increment(reference, frame, calibration, prior,
+                               lambda: self._solve(reference, current.grey, prior))
 
     # -- internals ---------------------------------------------------------------------------------------------------
-    def _set_reference(self, grey: npt.NDArray[np.uint8], depth_m: npt.NDArray[np.float32] | None) -> None:
-        self._ref_grey = self._ref_px = self._ref_xyz = None
+    def _features(self, frame: Frame) -> FrameFeatures:
+        grey = frame.image if frame.is_grey else cv2.cvtColor(frame.image, cv2.COLOR_RGB2GRAY)
+        grey.setflags(write=False)  # a VoWorkShare hands it to several VOs (a grey frame's image already is)
+        depth_m = frame.depth_m
         if depth_m is None:
-            return
+            return FrameFeatures(grey)
         p = self.params
         valid = ((depth_m > p.min_depth_m) & (depth_m < p.max_depth_m)).astype(np.uint8)
         corners = cv2.goodFeaturesToTrack(grey, p.max_corners, p.corner_quality, p.corner_min_distance_px,
                                           mask=valid)
         if corners is None or len(corners) < p.min_inliers:
-            return
+            return FrameFeatures(grey)
         px = corners.reshape(-1, 2).astype(np.float32)
         u, v = px[:, 0], px[:, 1]
         z = depth_m[np.round(v).astype(int).clip(0, grey.shape[0] - 1), np.round(u).astype(int).clip(0, grey.shape[1] - 1)]
         keep = (z > p.min_depth_m) & (z < p.max_depth_m)
         px, z = px[keep], z[keep].astype(np.float64)
         if len(px) < p.min_inliers:
-            return
+            return FrameFeatures(grey)
         K = self._K
         # OpenCV puts pixel centres at integer coordinates, K (sim/conventions.py) at +0.5: shift before K^-1.
         xyz = np.column_stack([(px[:, 0] + 0.5 - K[0, 2]) * z / K[0, 0], (px[:, 1] + 0.5 - K[1, 2]) * z / K[1, 1], z])
-        self._ref_grey, self._ref_px, self._ref_xyz = grey, px, xyz
+        px.setflags(write=False)
+        xyz.setflags(write=False)
+        return FrameFeatures(grey, px, xyz)
 
-    def _solve(self, grey: npt.NDArray[np.uint8], prior: Mat | None) -> VoIncrement:
+    def _solve(self, reference: FrameFeatures, grey: npt.NDArray[np.uint8], prior: Mat | None) -> VoIncrement:
         p = self.params
-        assert self._ref_px is not None and self._ref_xyz is not None and self._ref_grey is not None
+        ref_px, ref_xyz = reference.px, reference.xyz
+        assert ref_px is not None and ref_xyz is not None
         # The prior as the camera's pose guess: T_cur_ref maps reference-camera points into the current camera.
         T_cur_ref = np.eye(4)
         if prior is not None:
             T_cur_ref = np.linalg.inv(self._T_cam_base @ se2_matrix(prior) @ self._T_base_cam)
-        guess, _ = cv2.projectPoints(self._ref_xyz, cv2.Rodrigues(T_cur_ref[:3, :3])[0], T_cur_ref[:3, 3], self._K, None)
+        guess, _ = cv2.projectPoints(ref_xyz, cv2.Rodrigues(T_cur_ref[:3, :3])[0], T_cur_ref[:3, 3], self._K, None)
         guess = (guess.reshape(-1, 2) - 0.5).astype(np.float32)  # K's pixel centres (+0.5) to OpenCV's
         flags = cv2.OPTFLOW_USE_INITIAL_FLOW if prior is not None else 0
         win = (p.lk_window_px, p.lk_window_px)
-        cur, status, _ = cv2.calcOpticalFlowPyrLK(self._ref_grey, grey, self._ref_px, guess.copy(), winSize=win,
+        cur, status, _ = cv2.calcOpticalFlowPyrLK(reference.grey, grey, ref_px, guess.copy(), winSize=win,
                                                    maxLevel=p.lk_levels, flags=flags)
         good = status.reshape(-1).astype(bool)
         tracked = int(good.sum())
         if tracked < p.min_inliers:
             return VoIncrement(False, 0, tracked, math.nan, reason="too few tracks")
-        obj, img = self._ref_xyz[good], cur.reshape(-1, 2)[good].astype(np.float64) + 0.5  # to K's pixel centres
+        obj, img = ref_xyz[good], cur.reshape(-1, 2)[good].astype(np.float64) + 0.5  # to K's pixel centres
         # RANSAC's minimal solver (SQPnP) takes no initial guess: the prior only seeds the tracker.
         ok, rvec, tvec, inl = cv2.solvePnPRansac(obj, img, self._K, None,
                                                  iterationsCount=p.ransac_iterations,

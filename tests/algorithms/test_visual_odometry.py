@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from rigbench.algorithms.localisation import FrameToFrameVo, FusedLocaliser, VoParams
+from rigbench.algorithms.localisation import FrameToFrameVo, FusedLocaliser, VoParams, VoWorkShare
 from rigbench.algorithms.localisation.visual_odometry import planar, se2_matrix
 from rigbench.algorithms.types import Pose2D
 from tests.algorithms.plane_world import CAL, PLANE_DEPTH_M, TOL_M, TOL_RAD, PlaneWorld, odometry
@@ -174,3 +174,37 @@ def test_a_frame_of_an_uncalibrated_camera_is_refused(world):
     loc.reset(Pose2D(0, 0, 0))
     with pytest.raises(KeyError):
         loc.step_frame(world.frame("back/left", Pose2D(0, 0, 0)))
+
+
+def test_vos_sharing_their_work_give_what_each_gives_alone(world):
+    """Two VOs on one VoWorkShare, fed the same frames: one computation per frame pair and prior, handed to both,
+    equal to a lone VO's; another prior is computed anew."""
+    share = VoWorkShare(VoParams())
+    a, b, alone = FrameToFrameVo(VoParams(), share), FrameToFrameVo(VoParams(), share), FrameToFrameVo(VoParams())
+    for vo in (a, b, alone):
+        vo.reset(CAL["front/left"])
+    f0 = world.frame("front/left", Pose2D(0, 0, 0))
+    f1 = world.frame("front/left", Pose2D(0.017, 0.0, 0.004), index=1)
+    for vo in (a, b, alone):
+        vo.step(f0)
+    prior = np.array([0.017, 0.0, 0.004])
+    inc_a, inc_b, inc_alone = a.step(f1, prior=prior), b.step(f1, prior=prior.copy()), alone.step(f1, prior=prior)
+    assert inc_b is inc_a and inc_a.ok
+    assert np.array_equal(inc_a.delta, inc_alone.delta) and np.array_equal(inc_a.covariance, inc_alone.covariance)
+    assert (inc_a.inliers, inc_a.tracked, inc_a.residual_px) == (inc_alone.inliers, inc_alone.tracked,
+                                                                 inc_alone.residual_px)
+    assert not inc_a.delta.flags.writeable  # one increment serves several localisers: none may change it
+    # A VO whose reference is another frame, or whose prior differs, gets its own computation.
+    c = FrameToFrameVo(VoParams(), share)
+    c.reset(CAL["front/left"])
+    c.step(f0)
+    assert c.step(f1, prior=np.zeros(3)) is not inc_a
+    with pytest.raises(ValueError):
+        FrameToFrameVo(VoParams(min_inliers=30), share)
+
+
+def test_the_gate_is_the_chi_square_quantile():
+    from scipy.stats import chi2
+
+    for p in (0.95, 0.99, 0.999):
+        assert FusedLocaliser(CAL, VoParams(gate_probability=p))._gate_m2 == float(chi2.ppf(p, df=3))

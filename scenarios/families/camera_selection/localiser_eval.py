@@ -26,7 +26,7 @@ import numpy as np
 from evo.core.trajectory import PoseTrajectory3D
 from evo.tools import file_interface
 
-from rigbench.algorithms.localisation import FusedLocaliser, LocaliserEstimate, VoParams
+from rigbench.algorithms.localisation import FusedLocaliser, LocaliserEstimate, VoParams, VoWorkShare
 from rigbench.algorithms.types import CameraCalibration, Observation, Pose2D
 from rigbench.scenarios.atomic import write_bytes
 from rigbench.scenarios.families.camera_selection.localiser_metrics import (
@@ -51,7 +51,10 @@ class LocaliserTracks:
             raise ValueError(f"track names must be distinct and at least one, got {list(track_names)}")
         self.track_names = tuple(track_names)
         self._reference_track = METHOD_TRACK if METHOD_TRACK in self.track_names else self.track_names[0]
-        self.localisers = {t: FusedLocaliser(calibrations, params) for t in self.track_names}
+        # Tracks on the same camera with the same reference frame measure the same VO increment: one share does it
+        # once per tick (exactly what each would compute alone); each track keeps its own fusion state.
+        share = VoWorkShare(params)
+        self.localisers = {t: FusedLocaliser(calibrations, params, share) for t in self.track_names}
         self.estimates: dict[str, list[LocaliserEstimate]] = {t: [] for t in self.track_names}
         self._truth: dict[str, list[np.ndarray]] = {t: [] for t in self.track_names}
         self._odom_last: Pose2D | None = None

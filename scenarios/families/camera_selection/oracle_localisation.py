@@ -102,11 +102,16 @@ class LocalisationScore:
     mean_motion_px: float
 
 
+def grid_slices(stride_px: int) -> tuple[slice, slice]:
+    """The sampling grid as (rows, columns) slices: image[grid_slices(s)] is the grid as a view, (rows, columns)."""
+    first = stride_px // 2
+    return slice(first, None, stride_px), slice(first, None, stride_px)
+
+
 def grid_pixels(height_px: int, width_px: int, stride_px: int) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
     """Row and column indices of the sampling grid, (N,) each, row-major."""
-    rows = np.arange(stride_px // 2, height_px, stride_px)
-    cols = np.arange(stride_px // 2, width_px, stride_px)
-    rr, cc = np.meshgrid(rows, cols, indexing="ij")
+    row_slice, col_slice = grid_slices(stride_px)
+    rr, cc = np.meshgrid(np.arange(height_px)[row_slice], np.arange(width_px)[col_slice], indexing="ij")
     return rr.ravel(), cc.ravel()
 
 
@@ -186,14 +191,17 @@ def localisation_score(
     if static_mask.shape != (h, w) or image_clean.shape[:2] != (h, w):
         raise ValueError(f"depth {depth_m.shape}, static_mask {static_mask.shape} and image {image_clean.shape} "
                          "must share (H, W)")
-    rows, cols = grid_pixels(h, w, params.stride_px)
-    z = np.asarray(depth_m, np.float64)[rows, cols]
-    candidate = static_mask[rows, cols] & texture_mask(image_clean, params)[rows, cols] & np.isfinite(z) & (z > 0)
-    n_grid = rows.size
+    # Only the grid's pixels are read and converted (views, row-major as grid_pixels).
+    grid = grid_slices(params.stride_px)
+    z = np.asarray(depth_m[grid], np.float64)
+    candidate = static_mask[grid] & texture_mask(image_clean, params)[grid] & np.isfinite(z) & (z > 0)
+    n_grid = z.size
     n_candidate = int(np.count_nonzero(candidate))
     if n_candidate == 0:
         return LocalisationScore(0.0, 0.0, float("nan"))
-    motion = true_image_motion_px(cols[candidate] + 0.5, rows[candidate] + 0.5, z[candidate], K,
+    row_index, col_index = np.nonzero(candidate)
+    rows, cols = np.arange(h)[grid[0]][row_index], np.arange(w)[grid[1]][col_index]
+    motion = true_image_motion_px(cols + 0.5, rows + 0.5, z[candidate], K,
                                   relative_motion(T_world_camera_now, T_world_camera_next), params.discount_rotation)
     slow = int(np.count_nonzero(motion < v_min_px))
     finite = motion[np.isfinite(motion)]

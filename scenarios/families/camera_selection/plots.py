@@ -25,13 +25,13 @@ if TYPE_CHECKING:
 DPI = 100
 
 
-def _figure(width_in: float, height_in: float) -> Figure:
+def _figure(width_in: float, height_in: float, layout: str | None = "constrained") -> Figure:
     import matplotlib
 
     matplotlib.use("Agg")  # headless; a no-op when already selected
     from matplotlib.figure import Figure
 
-    return Figure(figsize=(width_in, height_in), dpi=DPI, layout="constrained")
+    return Figure(figsize=(width_in, height_in), dpi=DPI, layout=layout)
 
 
 def _save(fig: Figure, path: Path | str) -> Path:
@@ -61,8 +61,16 @@ def plot_histograms_over_time(
     stamps = np.asarray(stamps_s, np.float64)
     if not histograms:
         raise ValueError("no histograms to plot")
-    fig = _figure(2.2 * len(histograms) + 0.8, 4.5)
-    axes = fig.subplots(1, len(histograms), sharey=True, squeeze=False)[0]
+    # Fixed margins, in inches, not the constrained layout: nothing here grows with the data but the panel count
+    # (the time ticks, the bin ticks, the colour bar), and the layout engine doubled the figure's cost (0.8 against
+    # 0.4 s for camera_switch/dynamic_forward's four panels on the project's 2-core machine).
+    width_in, height_in = 2.2 * len(histograms) + 0.8, 4.5
+    left_in, right_in, bottom_in, top_in = 0.6, 0.1, 0.5, 1.15  # time label and ticks; bin label and ticks; bar
+    fig = _figure(width_in, height_in, layout=None)
+    axes = fig.subplots(1, len(histograms), sharey=True, squeeze=False,
+                        gridspec_kw={"left": left_in / width_in, "right": 1.0 - right_in / width_in,
+                                     "bottom": bottom_in / height_in, "top": 1.0 - top_in / height_in,
+                                     "wspace": 0.06})[0]
     t0, t1 = (float(stamps[0]), float(stamps[-1])) if stamps.size else (0.0, 1.0)
     if t1 <= t0:
         t1 = t0 + 1.0
@@ -83,7 +91,13 @@ def plot_histograms_over_time(
         ax.set_xlabel("bin")
     axes[0].set_ylabel("time (s)")
     if image is not None:
-        fig.colorbar(image, ax=list(axes), location="top", shrink=0.6, label="frames in bin")
+        # Centred over the panels, 0.6 of their width, its ticks and label above it.
+        panels_frac = 1.0 - (left_in + right_in) / width_in
+        bar = fig.add_axes((left_in / width_in + 0.2 * panels_frac, 1.0 - 0.68 / height_in, 0.6 * panels_frac,
+                            0.18 / height_in))
+        fig.colorbar(image, cax=bar, orientation="horizontal", label="frames in bin")
+        bar.xaxis.set_ticks_position("top")
+        bar.xaxis.set_label_position("top")
     return _save(fig, path)
 
 

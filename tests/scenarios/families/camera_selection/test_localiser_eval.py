@@ -8,6 +8,7 @@ from evo.core import metrics as evo_metrics
 from evo.core import sync
 from evo.tools import file_interface
 
+from rigbench.algorithms.localisation import FusedLocaliser
 from rigbench.algorithms.localisation.visual_odometry import planar, se2_matrix
 from rigbench.algorithms.types import Observation, Pose2D
 from rigbench.scenarios.families.camera_selection.localiser_eval import LocaliserTracks
@@ -86,3 +87,37 @@ def test_ticks_before_the_first_odometry_reading_are_not_scored():
     tracks.observe(Observation(0.0, 0, frames, None), {"method": "front/left"}, np.eye(4))
     assert tracks.estimates["method"] == []
     assert np.isnan(tracks.metrics()["vo_ate_m"])
+
+
+def test_tracks_sharing_the_vo_work_give_what_separate_localisers_give():
+    """Three tracks on one VoWorkShare (localiser_eval.py): the same camera on some ticks, different cameras on others,
+    one track skipping ticks (its reference and prior differ then). Every estimate equals that of a localiser of its
+    own fed the same frames."""
+    world = PlaneWorld()
+    names = ("method", "keep_main", "oracle")
+    tracks = LocaliserTracks(CAL, names)
+    alone = {t: FusedLocaliser(CAL) for t in names}
+    T_true = np.eye(4)
+    for k in range(10):
+        stamp = k / 18.0
+        pose = Pose2D(*planar(T_true))
+        frames = {c: world.frame(c, pose, index=k, stamp_s=stamp) for c in CAL}
+        reading = odometry(pose, stamp)
+        choices = {"method": "front/left" if k < 4 else "back/left", "keep_main": "front/left"}
+        if k not in (3, 6):
+            choices["oracle"] = "back/left" if 2 <= k < 5 else "front/left"
+        tracks.observe(Observation(stamp, k, frames, reading), choices, T_true)
+        expected = {}
+        for t, loc in alone.items():
+            if k == 0:
+                loc.reset(reading.pose)
+            loc.step_odometry(reading)
+            if t in choices:
+                expected[t] = loc.step_frame(frames[choices[t]])
+        for t, est in expected.items():
+            got = tracks.estimates[t][-1]
+            assert (got.pose, got.camera, got.vo_used, got.inliers, got.status) == (
+                est.pose, est.camera, est.vo_used, est.inliers, est.status)
+            assert got.mahalanobis2 == est.mahalanobis2 or (np.isnan(got.mahalanobis2) and np.isnan(est.mahalanobis2))
+        T_true = T_true @ se2_matrix(np.array([0.017, 0.0, 0.003]))
+    assert {len(v) for v in tracks.estimates.values()} == {10, 8}
