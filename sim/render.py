@@ -1,9 +1,9 @@
 """Headless rendering of a robot's cameras through MuJoCo's classic OpenGL renderer.
 
 `TiledRenderer` is the production path (the fastest correct design measured on Mesa llvmpipe; README.md,
-"Measured on this machine"): one GL context and one
-`MjrContext` per process, every requested camera packed into one offscreen buffer, one `mjv_updateScene`
-per tick, exact per-camera frustum culling, one `mjr_readPixels` of colour and depth for all viewports,
+"Measured on this machine"): one GL context and one `MjrContext` per process, every requested camera
+packed into one offscreen buffer, one `mjv_updateScene` per tick, exact per-camera frustum culling, one
+`mjr_readPixels` of colour (as RGBA) for all viewports and one of depth for those that ask for it,
 OpenCV / float32 post-processing. `NaiveRenderer` is the reference it is checked and benchmarked
 against: one `mujoco.Renderer` per camera, depth and segmentation as extra renders.
 
@@ -15,15 +15,17 @@ A GL context belongs to the thread that made it: create, use and close a rendere
 fork a process that holds one (spawn or forkserver instead). MUJOCO_GL is chosen by the entry point
 (tests/conftest.py, the CLI) before mujoco is imported; this module never sets it.
 
-Imports mujoco, numpy and OpenCV only.
+Imports mujoco, numpy and OpenCV (and PyOpenGL, which mujoco depends on, for `trilinear=False` only).
 """
 
 from __future__ import annotations
 
 import ctypes
 import logging
+import math
 import os
 import threading
+import time
 from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 
@@ -42,6 +44,22 @@ _RND_SEGMENT = int(mujoco.mjtRndFlag.mjRND_SEGMENT)
 _RND_IDCOLOR = int(mujoco.mjtRndFlag.mjRND_IDCOLOR)
 _MAX_GEOM = 10000  # same scene capacity as mujoco.Renderer
 _MAX_BUFFER_PX = 8192  # keep the packed buffer well inside llvmpipe's and drivers' framebuffer limits
+# mjr_readPixels' colour format (MjrContext.readPixelFormat; the value of GL_RGBA in GL/gl.h). The
+# framebuffer is RGBA8: llvmpipe copies it out as RGBA about 10x faster than it repacks it into RGB
+# (0.1 against 1.2 ms for 960 x 720 here), and OpenCV drops the alpha in the grey / RGB conversion
+# that runs anyway.
+_GL_RGBA = 0x1908
+
+
+# The stages of a TiledRenderer.render call, the keys of `TiledRenderer.seconds`:
+# scene_update: mjv_updateScene and the geom fields culling reads;
+# draw: per camera, its frustum culling and mjr_render, i.e. submitting the geometry (with Mesa llvmpipe the
+#     calling thread also transforms and bins it here; the pixels are filled later, in llvmpipe's threads);
+# raster_readback: mjr_readPixels, which waits for the pixels to be filled (llvmpipe rasterises here);
+# post_process: grey / RGB conversion, the vertical flip and depth to metres;
+# segmentation: the segment-id pass for the cameras that ask for it (its draw, read-back and decoding),
+#     and putting the scene back for the next call.
+RENDER_STAGES = ("scene_update", "draw", "raster_readback", "post_process", "segmentation")
 
 
 class RenderBackendError(RuntimeError):
@@ -249,40 +267,69 @@ class _GeomArrays:
             self._geoms[i].type = t
 
 
+def _frustum_planes(glcam: mujoco.MjvGLCamera, aspect: float) -> np.ndarray | None:
+    """The camera's view frustum as (4, 6) planes in the world frame; None for orthographic cameras (no culling).
+
+    Column k is (n, d) of plane k with n its inward unit normal: a point p is on the inner side where
+    p . n + d >= 0. The frustum is the one mjr_render builds: near/far/bottom/top from the scene camera,
+    left and right from `frustum_center` and the viewport aspect ratio. Plain float arithmetic: numpy's
+    per-call overhead on 3-vectors cost more than the culling it serves (0.1 ms a camera).
+    """
+    if glcam.orthographic:
+        return None
+    px, py, pz = glcam.pos.tolist()
+    fx, fy, fz = glcam.forward.tolist()
+    ux, uy, uz = glcam.up.tolist()
+    rx, ry, rz = fy * uz - fz * uy, fz * ux - fx * uz, fx * uy - fy * ux  # right = forward x up
+    near, far = glcam.frustum_near, glcam.frustum_far
+    bottom, top = glcam.frustum_bottom, glcam.frustum_top
+    half_w = 0.5 * aspect * (top - bottom)
+    left, right = glcam.frustum_center - half_w, glcam.frustum_center + half_w
+    planes = []
+    # Side planes through the eye; inward normals in camera coordinates (x right, y up, z forward).
+    for a, b, c in ((near, 0.0, -left), (-near, 0.0, right), (0.0, near, -bottom), (0.0, -near, top)):
+        scale = 1.0 / math.sqrt(a * a + b * b + c * c)
+        nx = (a * rx + b * ux + c * fx) * scale
+        ny = (a * ry + b * uy + c * fy) * scale
+        nz = (a * rz + b * uz + c * fz) * scale
+        planes.append((nx, ny, nz, -(nx * px + ny * py + nz * pz)))
+    eye_along_forward = fx * px + fy * py + fz * pz
+    planes.append((fx, fy, fz, -eye_along_forward - near))
+    planes.append((-fx, -fy, -fz, eye_along_forward + far))
+    return np.array(planes).T
+
+
 def _frustum_visible(
     glcam: mujoco.MjvGLCamera, aspect: float, centres: np.ndarray, radii: np.ndarray
 ) -> np.ndarray | None:
     """Which bounding spheres touch the camera's view frustum; None for orthographic cameras (no culling).
 
-    The frustum is the one mjr_render builds: near/far/bottom/top from the scene camera, left and right
-    from `frustum_center` and the viewport aspect ratio. A sphere is culled only when it lies entirely
-    on the outer side of one plane, so culling never removes a geom that could cover a pixel.
+    A sphere is culled only when it lies entirely on the outer side of one plane, so culling never removes
+    a geom that could cover a pixel.
     """
-    if glcam.orthographic:
+    planes = _frustum_planes(glcam, aspect)
+    if planes is None:
         return None
-    pos = np.asarray(glcam.pos, np.float64)
-    fwd = np.asarray(glcam.forward, np.float64)
-    up = np.asarray(glcam.up, np.float64)
-    right = np.cross(fwd, up)
-    near, far = float(glcam.frustum_near), float(glcam.frustum_far)
-    bottom, top = float(glcam.frustum_bottom), float(glcam.frustum_top)
-    half_w = 0.5 * aspect * (top - bottom)
-    left, rightx = float(glcam.frustum_center) - half_w, float(glcam.frustum_center) + half_w
-    # Inward plane normals in camera coordinates (x right, y up, z forward), through the eye.
-    sides = np.array([[near, 0.0, -left], [-near, 0.0, rightx], [0.0, near, -bottom], [0.0, -near, top]])
-    sides /= np.linalg.norm(sides, axis=1, keepdims=True)
-    basis = np.stack([right, up, fwd])  # rows: camera axes in world coordinates
-    normals = np.vstack([sides @ basis, fwd, -fwd])
-    offsets = -(normals @ pos)
-    offsets[4] -= near
-    offsets[5] += far
-    dist = centres @ normals.T + offsets
     margin = radii * (1.0 + 1e-5) + 1e-6  # float32 centres and radii: never cull on rounding
-    return np.all(dist >= -margin[:, None], axis=1)
+    return (centres @ planes[:3] + planes[3]).min(axis=1) >= -margin
 
 
 # ---------------------------------------------------------------------------------------------------
 # Renderers
+
+
+def _sample_nearest_mipmap(con: mujoco.MjrContext) -> None:
+    """Sets GL_LINEAR_MIPMAP_NEAREST minification on every texture of `con` (the context must be current).
+
+    MuJoCo offers no setting for this; the call goes through PyOpenGL (a dependency of the mujoco package),
+    imported here, after a context exists, so that its platform is the one MUJOCO_GL gave mujoco.
+    """
+    from OpenGL import GL
+
+    for texture, kind in zip(con.texture[: con.ntexture], con.textureType[: con.ntexture], strict=True):
+        target = GL.GL_TEXTURE_2D if kind == mujoco.mjtTexture.mjTEXTURE_2D else GL.GL_TEXTURE_CUBE_MAP
+        GL.glBindTexture(target, int(texture))
+        GL.glTexParameteri(target, GL.GL_TEXTURE_MIN_FILTER, GL.GL_LINEAR_MIPMAP_NEAREST)
 
 
 def _check_requests(model: mujoco.MjModel, requests: Sequence[ViewRequest]) -> list[int]:
@@ -319,6 +366,14 @@ class TiledRenderer:
     the sensor visual settings guarantee; with them on, off-screen geoms can cast shadows or reflect into
     view. `front_to_back` draws each camera's geoms nearest first, which saves llvmpipe shading hidden
     fragments; it changes pixels only where surfaces are exactly coplanar (z-fighting).
+
+    `trilinear=False` samples minified textures from the nearer mipmap level only (GL_LINEAR_MIPMAP_NEAREST)
+    instead of blending the two nearest levels (GL_LINEAR_MIPMAP_LINEAR, MuJoCo's choice). Texturing is about
+    half of llvmpipe's work in the office and this makes a rig step about 1.2x faster there, but it changes
+    pixels where textures are minified (office rig: RMS 1.8 grey levels, 5 % of pixels by more than 3) and
+    shows where the level changes as a step in sharpness. Geometry and depth are unchanged.
+
+    `seconds` sums the wall time of every `render` call by stage (`RENDER_STAGES`).
     """
 
     def __init__(
@@ -328,6 +383,7 @@ class TiledRenderer:
         *,
         cull: bool = True,
         front_to_back: bool = True,
+        trilinear: bool = True,
         scene_option: mujoco.MjvOption | None = None,
     ) -> None:
         self._gl = None
@@ -372,6 +428,9 @@ class TiledRenderer:
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._con)
         # Reversed Z (1 at near, 0 at far): what mujoco.Renderer uses, and the most precise far away.
         self._con.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR
+        self._con.readPixelFormat = _GL_RGBA
+        if not trilinear:
+            _sample_nearest_mipmap(self._con)
 
         self._scene = mujoco.MjvScene(model, maxgeom=_MAX_GEOM)
         self._option = scene_option if scene_option is not None else sensor_scene_option()
@@ -379,15 +438,13 @@ class TiledRenderer:
         self._camera.type = _FIXED
         self._geoms = _GeomArrays(self._scene)
         self._geoms_verified = False
+        self.seconds = dict.fromkeys(RENDER_STAGES, 0.0)
 
         # Read-back buffers for the whole packed image, reused every tick (sub-rectangles use a prefix).
-        self._rgb_buffer = np.empty(self._width * self._height * 3, np.uint8)
+        self._rgba_buffer = np.empty(self._width * self._height * 4, np.uint8)
         self._depth_buffer = np.empty(self._width * self._height, np.float32)
-        self._grey_scratch = {
-            t.request.camera: np.empty((t.request.height_px, t.request.width_px), np.uint8)
-            for t in self._tiles
-            if t.request.grey
-        }
+        # Per camera, the grey or RGB image before its flip (OpenCV drops the alpha into it).
+        self._scratch = {t.request.camera: np.empty(_image_shape(t.request), np.uint8) for t in self._tiles}
 
     @staticmethod
     def offscreen_size(requests: Sequence[ViewRequest]) -> tuple[int, int]:
@@ -411,6 +468,7 @@ class TiledRenderer:
         if not tiles:
             return {}
         m, scn, cam = self._model, self._scene, self._camera
+        t_start = time.perf_counter()
         self._gl.make_current()
 
         cam.fixedcamid = tiles[0].camera_id
@@ -425,12 +483,19 @@ class TiledRenderer:
             else None
         )
 
+        t_scene = time.perf_counter()
         try:
             for tile in tiles:
                 self._render_tile(data, tile, culler)
-            rect = _union_rect(tiles)
-            rgb, depth = self._read(rect, depth=any(t.request.depth for t in tiles))
-            views = {t.request.camera: self._post_process(t, rect, rgb, depth) for t in tiles}
+            t_drawn = time.perf_counter()
+            colour_rect = _union_rect(tiles)
+            # Depth only where it is asked for: its read-back costs about 1 ns a pixel, colour's 0.15.
+            depth_tiles = [t for t in tiles if t.request.depth]
+            depth_rect = _union_rect(depth_tiles) if depth_tiles else None
+            rgba, z = self._read(colour_rect, depth_rect)
+            t_read = time.perf_counter()
+            views = {t.request.camera: self._post_process(t, colour_rect, rgba, depth_rect, z) for t in tiles}
+            t_post = time.perf_counter()
 
             seg_tiles = [t for t in tiles if t.request.segmentation]
             if seg_tiles:
@@ -441,6 +506,13 @@ class TiledRenderer:
         finally:
             if culler is not None:
                 culler.restore()
+        t_end = time.perf_counter()
+        for stage, seconds in zip(
+            RENDER_STAGES,
+            (t_scene - t_start, t_drawn - t_scene, t_read - t_drawn, t_post - t_read, t_end - t_post),
+            strict=True,
+        ):
+            self.seconds[stage] += seconds
         return views
 
     def _render_tile(self, data: mujoco.MjData, tile: _Tile, culler: _Culler | None) -> None:
@@ -454,42 +526,54 @@ class TiledRenderer:
             culler.apply(tile.request.camera, scn.camera[0], r.width_px / r.height_px)
         mujoco.mjr_render(mujoco.MjrRect(tile.gl_left, tile.gl_bottom, r.width_px, r.height_px), scn, self._con)
 
-    def _read(self, rect: mujoco.MjrRect, *, depth: bool) -> tuple[np.ndarray, np.ndarray | None]:
-        """One mjr_readPixels of `rect` into the reused buffers; rows are bottom-up (GL)."""
-        n = rect.width * rect.height
-        rgb = self._rgb_buffer[: 3 * n].reshape(rect.height, rect.width, 3)
-        z = self._depth_buffer[:n].reshape(rect.height, rect.width) if depth else None
-        mujoco.mjr_readPixels(rgb, z, rect, self._con)
-        return rgb, z
+    def _read(
+        self, colour_rect: mujoco.MjrRect, depth_rect: mujoco.MjrRect | None
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        """RGBA of `colour_rect` and depth of `depth_rect` into the reused buffers; rows are bottom-up (GL)."""
+        n = colour_rect.width * colour_rect.height
+        rgba = self._rgba_buffer[: 4 * n].reshape(colour_rect.height, colour_rect.width, 4)
+        mujoco.mjr_readPixels(rgba, None, colour_rect, self._con)
+        if depth_rect is None:
+            return rgba, None
+        n = depth_rect.width * depth_rect.height
+        z = self._depth_buffer[:n].reshape(depth_rect.height, depth_rect.width)
+        mujoco.mjr_readPixels(None, z, depth_rect, self._con)
+        return rgba, z
 
-    def _post_process(self, tile: _Tile, rect: mujoco.MjrRect, rgb: np.ndarray, z: np.ndarray | None) -> View:
+    def _post_process(
+        self,
+        tile: _Tile,
+        colour_rect: mujoco.MjrRect,
+        rgba: np.ndarray,
+        depth_rect: mujoco.MjrRect | None,
+        z: np.ndarray | None,
+    ) -> View:
         r = tile.request
-        rows = slice(tile.gl_bottom - rect.bottom, tile.gl_bottom - rect.bottom + r.height_px)
-        cols = slice(tile.gl_left - rect.left, tile.gl_left - rect.left + r.width_px)
-        rgb_gl = rgb[rows, cols]  # strided view, bottom-up
-        if r.grey:
-            scratch = self._grey_scratch[r.camera]
-            cv2.cvtColor(rgb_gl, cv2.COLOR_RGB2GRAY, dst=scratch)
-            image = cv2.flip(scratch, 0)
-        else:
-            image = cv2.flip(rgb_gl, 0)
+        rgba_gl = rgba[_tile_slices(tile, colour_rect)]  # strided view, bottom-up
+        scratch = self._scratch[r.camera]
+        cv2.cvtColor(rgba_gl, cv2.COLOR_RGBA2GRAY if r.grey else cv2.COLOR_RGBA2RGB, dst=scratch)
+        image = cv2.flip(scratch, 0)
         image.setflags(write=False)
         depth_m = None
-        if r.depth and z is not None:
-            depth_m = self._linear_depth(z[rows, cols][::-1])
+        if r.depth and z is not None and depth_rect is not None:
+            depth_m = self._linear_depth(z[_tile_slices(tile, depth_rect)])
         return View(r.camera, image, depth_m, None)
 
-    def _linear_depth(self, z_top_down: np.ndarray) -> np.ndarray:
-        """Reversed-Z buffer values (mjDEPTH_ZEROFAR) to metres along the optical axis, in float32.
+    def _linear_depth(self, z_gl: np.ndarray) -> np.ndarray:
+        """Reversed-Z buffer values (mjDEPTH_ZEROFAR, rows bottom-up) to metres along the optical axis,
+        top-down, in float32.
 
         Perspective: depth = near far / (near + z (far - near)); z = 0 is the cleared buffer (nothing
-        nearer than far), reported as 0.
+        nearer than far), reported as 0. The flip comes first: numpy's arithmetic on the contiguous copy
+        runs twice as fast as on the negative-stride view.
         """
         near, far = self._near, self._far
-        depth = np.multiply(z_top_down, far - near, dtype=np.float32)
+        depth = cv2.flip(z_gl, 0)
+        cleared = depth == 0.0
+        depth *= far - near
         depth += near
         np.divide(near * far, depth, out=depth)
-        depth[z_top_down == 0.0] = 0.0
+        depth[cleared] = 0.0
         depth.setflags(write=False)
         return depth
 
@@ -514,18 +598,15 @@ class TiledRenderer:
         finally:
             scn.flags[_RND_SEGMENT], scn.flags[_RND_IDCOLOR] = saved
         rect = _union_rect(tiles)
-        rgb, _ = self._read(rect, depth=False)
+        rgba, _ = self._read(rect, None)
         out = {}
         for tile in tiles:
-            r = tile.request
-            rows = slice(tile.gl_bottom - rect.bottom, tile.gl_bottom - rect.bottom + r.height_px)
-            cols = slice(tile.gl_left - rect.left, tile.gl_left - rect.left + r.width_px)
-            colour = rgb[rows, cols][::-1].astype(np.int32)
-            code = colour[..., 0] | (colour[..., 1] << 8) | (colour[..., 2] << 16)
+            # An RGBA pixel read as a little-endian uint32 is r | g << 8 | b << 16 | a << 24.
+            code = rgba[_tile_slices(tile, rect)][::-1].view("<u4")[..., 0] & 0xFFFFFF
             np.minimum(code, n + 1, out=code)
             seg = lut[code]
             seg.setflags(write=False)
-            out[r.camera] = seg
+            out[tile.request.camera] = seg
         return out
 
     def _select(self, cameras: Collection[str] | None) -> list[_Tile]:
@@ -615,8 +696,8 @@ class _Culler:
                     visible = np.ones(len(self._index), bool)
                 shown = self._index[visible]
                 if self._front_to_back:
-                    centres = self._centres[visible]
-                    dist2 = np.einsum("ij,ij->i", centres - glcam.pos, centres - glcam.pos)
+                    offsets = self._centres[visible] - glcam.pos
+                    dist2 = np.einsum("ij,ij->i", offsets, offsets)
                     order = np.concatenate([shown[np.argsort(dist2, kind="stable")], self._always])
                 else:
                     order = np.sort(np.concatenate([shown, self._always]))  # MuJoCo's own order
@@ -642,6 +723,19 @@ class _Culler:
         else:
             self._geoms.set_types(self._index, self._types)
         self._dirty = False
+
+
+def _image_shape(request: ViewRequest) -> tuple[int, ...]:
+    """(H, W) for a grey image, (H, W, 3) for RGB."""
+    size = (request.height_px, request.width_px)
+    return size if request.grey else (*size, 3)
+
+
+def _tile_slices(tile: _Tile, rect: mujoco.MjrRect) -> tuple[slice, slice]:
+    """Rows and columns of `tile` in an image read back from `rect` (GL coordinates, rows bottom-up)."""
+    r = tile.request
+    bottom, left = tile.gl_bottom - rect.bottom, tile.gl_left - rect.left
+    return slice(bottom, bottom + r.height_px), slice(left, left + r.width_px)
 
 
 def _union_rect(tiles: Sequence[_Tile]) -> mujoco.MjrRect:

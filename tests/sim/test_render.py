@@ -179,6 +179,50 @@ def test_culling_and_subsets_change_nothing(room_views) -> None:
     np.testing.assert_array_equal(only["rgbd"].depth_m, room_views["tiled"]["rgbd"].depth_m)
 
 
+def test_depth_of_a_tile_away_from_the_packing_origin() -> None:
+    # Depth is read back only over the cameras that ask for it; here that is the smaller tile, packed beside
+    # the larger one, so its depth comes from a read-back rectangle offset from the colour one.
+    model, data = _room()
+    requests = [ViewRequest("grey", 160, 120, grey=True, depth=True), ViewRequest("rgbd", 320, 240)]
+    with TiledRenderer(model, requests) as renderer:
+        assert renderer.layout["grey"][:2] != (0, 0)
+        tiled = renderer.render(data)
+    with NaiveRenderer(model, requests) as renderer:
+        naive = renderer.render(data)
+    assert tiled["rgbd"].depth_m is None
+    da, db = tiled["grey"].depth_m, naive["grey"].depth_m
+    np.testing.assert_array_equal(da > 0, db > 0)
+    np.testing.assert_allclose(da, db, atol=1e-4)
+
+
+def test_stage_seconds_cover_every_call() -> None:
+    model, data = _room()
+    with TiledRenderer(model, [ViewRequest("grey", 160, 120, grey=True, segmentation=True)]) as renderer:
+        assert renderer.seconds == dict.fromkeys(render.RENDER_STAGES, 0.0)
+        renderer.render(data)
+        first = dict(renderer.seconds)
+        renderer.render(data)
+    assert all(first[stage] > 0 for stage in render.RENDER_STAGES), first
+    assert all(renderer.seconds[stage] > first[stage] for stage in render.RENDER_STAGES)
+
+
+def test_nearest_mipmap_changes_only_minified_texture() -> None:
+    model, data = _room()
+    requests = [ViewRequest("rgbd", 320, 240, depth=True, segmentation=True)]
+    with TiledRenderer(model, requests) as renderer:
+        trilinear = renderer.render(data)["rgbd"]
+    with TiledRenderer(model, requests, trilinear=False) as renderer:
+        nearest = renderer.render(data)["rgbd"]
+    np.testing.assert_array_equal(trilinear.depth_m, nearest.depth_m)
+    np.testing.assert_array_equal(trilinear.segmentation, nearest.segmentation)
+    differ = np.any(trilinear.image != nearest.image, axis=-1)
+    # Only the textured floor can change, and only far off, where its checker is minified; the near floor
+    # (the bottom rows, magnified) and the untextured geoms stay as they were.
+    assert differ.any()
+    assert np.all(trilinear.segmentation[differ] == model.geom("floor").id)
+    assert not differ[-40:].any()
+
+
 def test_frustum_test_keeps_touching_spheres_and_drops_outside_ones() -> None:
     model, data = _model(WALL, 64, 48)
     scene = mujoco.MjvScene(model, maxgeom=10)
