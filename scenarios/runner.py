@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 import traceback
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -183,8 +183,13 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
     if from_cache is not None:
         from_cache.check(observation_key(spec, seed), asdict(truth_needs))
     # A replay builds the world (the scorer's geom lookups, the calibration) but no renderer.
-    suite = SensorSuite(world, sensor_config(spec, truth_needs), scenario=spec.name, seed=seed,
-                        render=from_cache is None)
+    config = sensor_config(spec, truth_needs)
+    if truth_needs.segmentation and not (family.truth_needs(spec).segmentation or spec.sensors.segmentation):
+        # Only the recording wants segmentation, and it logs every (image_every x segmentation_every)-th frame's.
+        config = replace(config, segmentation_every=spec.record.image_every * spec.record.segmentation_every)
+    # What a stream cache of this run holds: segmentation of a fraction of the frames is none a scorer could use.
+    cached_truth = {**asdict(truth_needs), "segmentation": truth_needs.segmentation and config.segmentation_every == 1}
+    suite = SensorSuite(world, config, scenario=spec.name, seed=seed, render=from_cache is None)
     try:
         if result.provenance is not None and getattr(suite, "renderer", None) is not None:
             result.provenance["machine"]["gl_renderer"] = gl_renderer()  # the suite's GL context is current now
@@ -203,7 +208,7 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
             recording = Recording(rerun_path, ctx, views)
         if cache is not None:
             writer = StreamWriter(cache, {"scenario": spec.name, "seed": seed,
-                                          "observation": observation_key(spec, seed), "truth": asdict(truth_needs),
+                                          "observation": observation_key(spec, seed), "truth": cached_truth,
                                           "timestep_s": world.model.opt.timestep, "provenance": result.provenance})
         loop = _Loop(spec, world.model.opt.timestep, host, scorer, recording, writer, t0, deadline, timeout_s,
                      progress)

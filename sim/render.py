@@ -457,11 +457,14 @@ class TiledRenderer:
         """camera -> (x, y, width, height) of its image in the packed buffer, top-left origin."""
         return {t.request.camera: (t.x_px, t.y_px, t.request.width_px, t.request.height_px) for t in self._tiles}
 
-    def render(self, data: mujoco.MjData, cameras: Collection[str] | None = None) -> dict[str, View]:
+    def render(self, data: mujoco.MjData, cameras: Collection[str] | None = None,
+               segmentation: Collection[str] | None = None) -> dict[str, View]:
         """Renders the requested cameras (all, or only `cameras`: those due this tick) at `data`'s state.
 
         `data` must have had its kinematics computed (mj_forward or mj_step). Camera fovy is read from the
         model on every call, so zooming by editing `model.cam_fovy` takes effect at the next render.
+        `segmentation`: the cameras whose segment-id pass to render this time (default: every rendered camera
+        whose request asks for it; a camera whose request does not is never segmented).
         """
         self._check_usable()
         tiles = self._select(cameras)
@@ -497,7 +500,8 @@ class TiledRenderer:
             views = {t.request.camera: self._post_process(t, colour_rect, rgba, depth_rect, z) for t in tiles}
             t_post = time.perf_counter()
 
-            seg_tiles = [t for t in tiles if t.request.segmentation]
+            seg_tiles = [t for t in tiles if t.request.segmentation
+                         and (segmentation is None or t.request.camera in segmentation)]
             if seg_tiles:
                 segmentations = self._render_segmentation(data, seg_tiles, culler, fields)
                 views = {

@@ -67,6 +67,9 @@ class SensorConfig:
     depth_params: depth_models.StereoParams | None = None  # None: derived from the rig
     xtion: depth_models.XtionParams = field(default_factory=depth_models.XtionParams)
     truth_segmentation: bool = False  # render segmentation for the scorer / recording
+    # Segment each camera's every n-th frame only (its 1st, n+1-th, ...): what a recording that logs a fraction of
+    # the frames needs. The segmentation pass costs about as much as the colour one.
+    segmentation_every: int = 1
     # Render noise-free depth of every camera and keep the clean images, for oracles that need the true image motion.
     truth_depth: bool = False
 
@@ -220,7 +223,12 @@ class SensorSuite:
         true_depth: dict[str, np.ndarray] = {}
         if due and self.renderer is not None:
             # A stereo unit's right camera runs at the left's rate, so a stereo pair is always due together.
-            by_camera = self.renderer.render(world.data, [self._cameras[n].request.camera for n in due])
+            segment = None
+            if self.config.segmentation_every > 1:
+                segment = [self._cameras[n].request.camera for n in due
+                           if self.delivered[n] % self.config.segmentation_every == 0]
+            by_camera = self.renderer.render(world.data, [self._cameras[n].request.camera for n in due],
+                                             segmentation=segment)
             t_rendered = time.perf_counter()
             self.seconds["render"] += t_rendered - t0
             t0 = t_rendered

@@ -137,3 +137,41 @@ def test_sensor_models_in_threads_give_the_frames_of_one_thread(monkeypatch, dep
             assert (depth_a is None) == (depth_b is None)
             if depth_a is not None:
                 assert np.array_equal(depth_a, depth_b)
+
+
+def test_segmentation_every_nth_frame_is_the_same_as_every_frames() -> None:
+    """A recording that logs every n-th frame's segmentation gets those frames segmented, exactly as a scorer that
+    needs every frame would have them, and no others."""
+    from dataclasses import replace
+
+    import rigbench.sim.sensors as sensors
+    from rigbench.scenarios.build import build_world, sensor_config
+
+    spec = load("drive/office_loop", SHORT)
+    every = sensor_config(spec)
+
+    def capture(config) -> dict[str, list]:
+        world = build_world(spec, 0).world
+        suite = sensors.SensorSuite(world, config, scenario=spec.name, seed=0)
+        try:
+            out: dict[str, list] = {}
+            for step in range(200):
+                _, truth = suite.capture(step)
+                if truth is not None:
+                    for name in suite.due_cameras(step):
+                        out.setdefault(name, []).append(truth.segmentation.get(name))
+                world.step()
+            return out
+        finally:
+            suite.close()
+
+    full = capture(replace(every, truth_segmentation=True))
+    sparse = capture(replace(every, truth_segmentation=True, segmentation_every=4))
+    assert set(full) == set(sparse) and all(len(v) >= 8 for v in full.values())
+    for name in full:
+        for k, (a, b) in enumerate(zip(full[name], sparse[name], strict=True)):
+            assert a is not None
+            if k % 4 == 0:
+                assert b is not None and np.array_equal(a, b), (name, k)
+            else:
+                assert b is None, (name, k)
