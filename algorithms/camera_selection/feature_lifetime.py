@@ -2,11 +2,12 @@
 
 Per camera, at every frame:
   1. SIFT keypoints and descriptors (cv2.SIFT_create; all features, as the paper does not cap them).
-  2. Matching to the previous frame of the same camera with FLANN and Lowe's ratio test (0.7; the paper only
-     says it filters by descriptor distance). The index is FLANN's K-means tree, as in the paper ("the K-Means
-     tree of the FLANN feature matching package"); `flann_index="kdtree"` gives a randomised KD-tree forest
-     instead (trees=5). Both are approximate; a previous feature matched by several current ones keeps only the
-     closest, so tracks never fork. See "FLANN parameters" below for the values and why.
+  2. Matching to the previous frame of the same camera by 2-nearest-neighbour search and Lowe's ratio test (0.7;
+     the paper only says it filters by descriptor distance). The default index is the paper's, "the K-Means tree
+     of the FLANN feature matching package" (`flann_index="kmeans"`), an approximate index; `"kdtree"` is a
+     randomised KD-tree forest (trees=5), also approximate, and `"linear"` FLANN's linear index: the exact search
+     that the trees approximate, 2x faster here (see "Nearest neighbours" below) but not what the paper ran. A
+     previous feature matched by several current ones keeps only the closest, so tracks never fork.
   3. Label propagation: a matched feature inherits its match's label and age + 1; an unmatched feature gets a
      new label and age 0. Age counts the frames a feature has been followed, so a feature seen in frames 0..4 of
      a steady sequence has ages 0, 1, 2, 3, 4. The paper creates the label when an unmatched feature is first
@@ -18,20 +19,34 @@ Per camera, at every frame:
      `lifetime_speed_filter=False` is the ablation without both filters: a feature counts when it is matched to
      the previous frame (age > 0), which is the paper's starting point before it adds the filter ("the number of
      features matched between frames is considered. However, many of the features belong to background clutter").
-  6. Identification count = number of template features found in the frame (FLANN + ratio test, one frame
+  6. Identification count = number of template features found in the frame (2-NN + ratio test, one frame
      feature per template feature at most). The paper found RANSAC unnecessary; `ransac=True` counts
      homography inliers instead.
 
-FLANN parameters. The paper names the K-means tree but none of its parameters, so the tree is built with FLANN's
-own defaults (branching 32, iterations 11: `flann_branching`, `flann_iterations`), the package as it ships.
-Two of FLANN's k-means parameters cannot be chosen through OpenCV 5's Python binding: `centers_init`
+Nearest neighbours. The ratio test needs each query's two nearest descriptors, which every index is after and the
+approximate ones find most of the time: on the benchmark's SIFT frames (scenarios/families/camera_selection/bench.py,
+one 320 x 240 frame of about 1,500 features against the next), checks 50 found both exact nearest neighbours for
+91 % of the queries with the k-means tree and 58 % with the KD-tree forest (the first neighbour: 99 % and 95 %).
+Here the exact search is also the fastest: a FLANN tree must be built for every frame (each frame is searched
+twice, by the template and by the next frame, then dropped), while the exhaustive search of 1,500 x 1,500
+descriptors is one float32 matrix product (cv2.gemm): about 10 ms per frame for both searches against about 85 ms
+for the tree's build and searches (`rigbench bench algorithms` times both). It gives FLANN's linear index's
+neighbours and cv2.BFMatcher's distances exactly, not approximately: OpenCV's SIFT rounds each descriptor element
+to a whole number 0..255 before storing it as float32, so |q - t|^2 = |q|^2 + |t|^2 - 2 q.t is computed in whole
+numbers below 2**24, which float32 holds exactly in any summation order (tests/algorithms/test_feature_lifetime.py
+compares it with FLANN's linear index). What the exact search changes against the paper's tree: a tree that misses
+the true second neighbour holds the first against a farther one, so a few more matches pass the ratio test, most
+of them spurious. On 20 s of camera_select/hrc_testbed the tracking rankings of all 10 segments were the tree's and
+the tracking scores moved by at most 0.22 stable features per frame (6 %); the template counts per frame fell by up
+to 0.6 in views that score about 1 or less, which changed the first identification choice in 2 of the 10 segments.
+
+FLANN parameters (kmeans, kdtree). The paper names the K-means tree but none of its parameters, so the tree is built
+with FLANN's own defaults (branching 32, iterations 11: `flann_branching`, `flann_iterations`), the package as it
+ships. Two of FLANN's k-means parameters cannot be chosen through OpenCV 5's Python binding: `centers_init`
 (an int in the parameter dict fails FLANN's cast to its enum, so the build raises) stays FLANN's default, random
 centres; `cb_index` is accepted but never read (any value, even a string, builds the same tree and gives the same
-neighbours), so it is not a parameter here. Both indexes are searched with the same `flann_checks` (50), so a
-comparison of the two is one of the index structure at an equal search budget. On the benchmark's SIFT frames
-(scenarios/families/camera_selection/bench.py, one 320 x 240 frame of about 1,500 features against the next),
-checks 50 found both exact nearest neighbours (what the ratio test needs) for 91 % of the queries with the k-means
-tree and 58 % with the KD-tree forest (the first neighbour: 99 % and 95 %).
+neighbours), so it is not a parameter here. Both trees are searched with the same `flann_checks` (50), so a
+comparison of the two is one of the index structure at an equal search budget.
 
 Segments: the ticks are cut into segments of round(rate_hz * segment_s) ticks (2 s in the paper); a view's
 score for a segment is the mean of its per-frame counts over the segment's frames. Rankings are by score, best
@@ -42,17 +57,17 @@ exactly that (compare it with an oracle for the same segment). A causal policy c
 segments, so `FeatureLifetimeSelector.step` switches, at the last tick of segment k, to the best camera of
 segment k and keeps it for all of segment k+1.
 
-FLANN's randomised trees draw from OpenCV's RNG, so results differ between two runs in one process; every index
+FLANN's randomised trees draw from OpenCV's RNG, so results differ between two runs in one process; every tree
 build here reseeds it (cv2.setRNGSeed(flann_seed)) so the same frames give the same selections. That RNG is
 per thread (cv2.setRNGSeed in one thread leaves the others' alone), so seeding right before the build in the
 thread that builds keeps cameras processed in threads (`workers`) deterministic too; the threaded and sequential
-results are compared in tests/algorithms/test_feature_lifetime.py.
+results are compared in tests/algorithms/test_feature_lifetime.py. The linear index draws nothing.
 
-Each frame's work is done once: its SIFT features, and one FLANN index over its descriptors, built when the frame
-arrives and searched by the template now (the frame is the train set) and by the next frame of the same camera
-(this frame is then the previous one). Building the same descriptors with the same seed gives the same trees, and
-a search leaves the index as it was, so the matches are those a fresh matcher per call found (also compared in
-that test file).
+Each frame's work is done once: its SIFT features, and (kmeans, kdtree) one FLANN tree over its descriptors, built
+when the frame arrives and searched by the template now (the frame is the train set) and by the next frame of the
+same camera (this frame is then the previous one). Building the same descriptors with the same seed gives the same
+trees, and a search leaves the index as it was, so the matches are those a fresh matcher per call found (also
+compared in that test file).
 """
 
 from __future__ import annotations
@@ -81,9 +96,10 @@ from rigbench.algorithms.timing import frames_per_window
 from rigbench.algorithms.types import Frame
 
 Mode = Literal["tracking", "identification"]
-FlannIndex = Literal["kdtree", "kmeans"]
+FlannIndex = Literal["linear", "kdtree", "kmeans"]
 
 # FLANN index ids; OpenCV 5's Python module no longer exports the FLANN_INDEX_* constants.
+_FLANN_LINEAR = 0
 _FLANN_KDTREE = 1
 _FLANN_KMEANS = 2
 
@@ -95,12 +111,13 @@ class Params:
     min_speed_px: float = 2.0  # stable when speed > this, px/frame
     ratio: float = 0.7  # Lowe's ratio test: best distance < ratio * second best
     sift_features: int = 0  # SIFT features per frame; 0 = all (the paper's choice)
-    flann_index: FlannIndex = "kmeans"  # the paper's K-means tree; "kdtree": randomised KD-tree forest
+    # "kmeans": the paper's K-means tree; "linear": exact search (module docstring); "kdtree": randomised KD-trees
+    flann_index: FlannIndex = "kmeans"
     flann_branching: int = 32  # kmeans: children per node (FLANN's default; the paper gives none)
     flann_iterations: int = 11  # kmeans: k-means iterations per node (FLANN's default); -1 = until convergence
     flann_trees: int = 5  # kdtree: trees in the forest
-    flann_checks: int = 50  # candidates a query examines, both indexes (the same budget: a fair comparison)
-    flann_seed: int = 0  # OpenCV RNG seed set before each FLANN index build (determinism)
+    flann_checks: int = 50  # candidates a query examines, both trees (the same budget: a fair comparison)
+    flann_seed: int = 0  # OpenCV RNG seed set before each FLANN tree build (determinism)
     template: npt.NDArray[np.uint8] | None = None  # (H, W) grey or (H, W, 3) RGB image of the object of interest
     ransac: bool = False  # identification counts RANSAC homography inliers instead of ratio-test matches
     ransac_reproj_px: float = 3.0
@@ -113,8 +130,8 @@ class Params:
             raise ValueError(f"segment_s must be positive, got {self.segment_s}")
         if not 0 < self.ratio <= 1:
             raise ValueError(f"ratio must be in (0, 1], got {self.ratio}")
-        if self.flann_index not in ("kdtree", "kmeans"):
-            raise ValueError(f"flann_index must be 'kdtree' or 'kmeans', got {self.flann_index!r}")
+        if self.flann_index not in ("linear", "kdtree", "kmeans"):
+            raise ValueError(f"flann_index must be 'linear', 'kdtree' or 'kmeans', got {self.flann_index!r}")
         for name, low in (("flann_branching", 2), ("flann_trees", 1), ("flann_checks", 1)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
@@ -138,7 +155,7 @@ class Params:
 
 @dataclass(frozen=True, slots=True, eq=False)
 class Index:
-    """A FLANN index over one frame's descriptors, with the parameters it was built with."""
+    """A FLANN tree (kmeans, kdtree) over one frame's descriptors, with the parameters it was built with."""
 
     flann: Any  # cv2.flann_Index; searches do not change it
     key: tuple[Any, ...]  # index_key(params) at the build: a state stepped with other params rebuilds
@@ -153,7 +170,8 @@ class Features:
     labels: npt.NDArray[np.int64]  # (N,) track label
     ages_frames: npt.NDArray[np.int64]  # (N,) frames followed so far; 0 = new in this frame
     speeds_px: npt.NDArray[np.float32]  # (N,) displacement to the match in the previous frame; NaN if new
-    # FLANN index over `descriptors` (None with fewer than two): the next frame of the camera matches against it
+    # FLANN tree over `descriptors` (None for the linear index or with fewer than two descriptors): the next frame
+    # of the camera matches against it
     index: Index | None = field(default=None, repr=False)
 
     def stable(self, params: Params) -> npt.NDArray[np.bool_]:
@@ -214,6 +232,8 @@ def detect(grey: npt.NDArray[np.uint8], sift: cv2.SIFT) -> tuple[npt.NDArray[np.
 
 def index_params(params: Params) -> dict[str, int]:
     """FLANN's index parameters (OpenCV 5 exports no FLANN_INDEX_* constants: the ids are spelled out)."""
+    if params.flann_index == "linear":
+        return {"algorithm": _FLANN_LINEAR}
     if params.flann_index == "kdtree":
         return {"algorithm": _FLANN_KDTREE, "trees": params.flann_trees}
     # centers_init and cb_index cannot be set through OpenCV's binding (module docstring): FLANN's defaults
@@ -226,40 +246,74 @@ def index_key(params: Params) -> tuple[Any, ...]:
 
 
 def build_index(train: npt.NDArray[np.float32], params: Params) -> Index | None:
-    """A FLANN index over `train`, built once per frame; None with fewer than two descriptors (no ratio test)."""
-    if len(train) < 2:
+    """A FLANN tree over `train`, built once per frame; None for the linear index (the exhaustive search builds
+    nothing) and with fewer than two descriptors (no ratio test)."""
+    if params.flann_index == "linear" or len(train) < 2:
         return None
+    return _build_tree(train, params)
+
+
+def _build_tree(train: npt.NDArray[np.float32], params: Params) -> Index:
     cv2.setRNGSeed(params.flann_seed)  # FLANN's random trees and centres draw from this (per-thread) RNG
     return Index(cv2.flann_Index(train, index_params(params)), index_key(params))
 
 
-def _usable(index: Index | None, train: npt.NDArray[np.float32], params: Params) -> Index | None:
-    """`index` when it was built with these params, else a fresh one over `train`."""
+def _usable(index: Index | None, train: npt.NDArray[np.float32], params: Params) -> Index:
+    """`index` when it was built with these params, else a fresh tree over `train` (kmeans or kdtree)."""
     if index is not None and index.key == index_key(params):
         return index
-    return build_index(train, params)
+    return _build_tree(train, params)
+
+
+def exact_two_nearest(
+    query: npt.NDArray[np.float32], train: npt.NDArray[np.float32]
+) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.float32]]:
+    """(N, 2) indices and squared L2 distances of each query's two nearest train descriptors (of at least two),
+    nearest first, by exhaustive search (FLANN's linear index) through one matrix product.
+
+    Exact for whole-valued descriptors such as SIFT's (module docstring): |q|^2 + |t|^2 - 2 q.t is then computed in
+    whole numbers that float32 holds exactly. Of equal distances the lower train index comes first (argmin's rule);
+    the ratio test rejects a tie for the nearest whichever comes first.
+    """
+    rows = np.arange(len(query))
+    # -2 q.t by OpenCV's matrix product, in the calling thread. numpy's (OpenBLAS) splits it over threads of its own
+    # that wait for each other, and with the cores busy (SIFT's threads, cameras in threads, other runs) one
+    # product of 600 x 600 descriptors took 14 ms instead of 1 (camera_select/hrc_testbed's frames, 2 cores).
+    partial = cv2.gemm(query, train, -2.0, None, 0.0, flags=cv2.GEMM_2_T)
+    # |t|^2 - 2 q.t: the squared distance less |q|^2, which is the same along a row and so leaves the order alone
+    partial += np.einsum("ij,ij->i", train, train)
+    first = np.argmin(partial, axis=1)
+    first_partial = partial[rows, first]
+    partial[rows, first] = np.inf
+    second = np.argmin(partial, axis=1)
+    query_squared = np.einsum("ij,ij->i", query, query)
+    squared = np.stack([first_partial + query_squared, partial[rows, second] + query_squared], axis=1)
+    return np.stack([first, second], axis=1), squared
 
 
 def ratio_matches(
     query: npt.NDArray[np.float32], train: npt.NDArray[np.float32], params: Params, index: Index | None = None
 ) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
-    """FLANN 2-NN of each query in `train` + ratio test, at most one query per train feature (the closest).
+    """2-NN of each query in `train` + ratio test, at most one query per train feature (the closest).
 
-    `index`, if given, must be build_index(train, params) (or the same built earlier: it is reused, not rebuilt).
+    `index`, if given, must be build_index(train, params) (or the same built earlier: it is reused, not rebuilt);
+    the linear index has none.
     Returns (query indices, train indices) of the kept matches, train features in the order of their first
     ratio-test match over the queries (the order RANSAC sees them in).
     """
     empty = (np.empty(0, np.intp), np.empty(0, np.intp))
     if len(query) == 0 or len(train) < 2:  # the ratio test needs two neighbours
         return empty
-    index = _usable(index, train, params)
-    assert index is not None
-    neighbours, squared = index.flann.knnSearch(query, 2, params={"checks": params.flann_checks})
+    if params.flann_index == "linear":
+        neighbours, squared = exact_two_nearest(query, train)
+    else:
+        tree = _usable(index, train, params)
+        neighbours, squared = tree.flann.knnSearch(query, 2, params={"checks": params.flann_checks})
     # cv2.FlannBasedMatcher's DMatch distance is the float32 sqrt of FLANN's squared L2: the same values here,
     # so the ratio test and the closest-query choice below decide as that matcher's matches did
     distances = np.sqrt(squared)
     first, second = distances[:, 0], distances[:, 1]
-    # a neighbour FLANN did not find is -1; the matcher drops it, leaving a pair too short for the ratio test
+    # a neighbour a FLANN tree did not find is -1; the matcher drops it, leaving a pair too short for the ratio test
     found = (neighbours[:, 0] >= 0) & (neighbours[:, 1] >= 0)
     # in float64, as Python compared the matcher's distances: ratio * second rounded to float32 could flip a match
     query_idx = np.flatnonzero(found & (first.astype(np.float64) < params.ratio * second.astype(np.float64)))
@@ -323,7 +377,7 @@ def propagate_labels(
 ) -> tuple[Features, int]:
     """Labels, ages and speeds of this frame's features from the previous frame's; returns the next free label.
 
-    The returned Features carry this frame's FLANN index, so the next call reuses it instead of rebuilding it.
+    The returned Features carry this frame's FLANN tree (if any), so the next call reuses it instead of rebuilding it.
     """
     matches = match_previous(prev, descriptors, params)
     return label_features(prev, keypoints_px, descriptors, matches, next_label, build_index(descriptors, params))
@@ -415,7 +469,7 @@ class _Measured:
 def measure_camera(
     prev: Features | None, grey: npt.NDArray[np.uint8], template: Template | None, params: Params, sift: cv2.SIFT
 ) -> _Measured:
-    """SIFT, this frame's FLANN index, its matches to the previous frame and its template count."""
+    """SIFT, this frame's FLANN tree (if any), its matches to the previous frame and its template count."""
     keypoints_px, descriptors = detect(grey, sift)
     # built in this thread, right after seeding this thread's RNG: the same trees whichever thread runs it
     index = build_index(descriptors, params)
@@ -433,9 +487,9 @@ def step(
 ) -> tuple[State, Selection]:
     """One tick: track features per camera, add to the segment's sums, and close the segment at its last tick.
 
-    `sift` (one for all cameras, or one per camera) and `executor` (runs the cameras concurrently; OpenCV
-    releases the GIL in SIFT and FLANN) only change the speed, never the result: labels are handed out
-    afterwards, in camera order.
+    `sift` (one for all cameras, or one per camera) and `executor` (runs the cameras concurrently; OpenCV and
+    numpy release the GIL in SIFT, FLANN and the matrix product) only change the speed, never the result: labels
+    are handed out afterwards, in camera order.
     """
     check_cameras(frames, state.cameras)
     if sift is None or (executor is not None and not isinstance(sift, Mapping)):

@@ -188,7 +188,9 @@ def _fresh_matcher_matches(query: np.ndarray, train: np.ndarray, params: fl.Para
     empty = (np.empty(0, np.intp), np.empty(0, np.intp))
     if len(query) == 0 or len(train) < 2:
         return empty
-    if params.flann_index == "kdtree":
+    if params.flann_index == "linear":
+        index = {"algorithm": 0}  # FLANN's own exhaustive search
+    elif params.flann_index == "kdtree":
         index = {"algorithm": 1, "trees": params.flann_trees}
     else:
         index = {"algorithm": 2, "branching": params.flann_branching, "iterations": params.flann_iterations}
@@ -216,9 +218,9 @@ def test_ratio_matches_equal_a_fresh_matcher_per_call_in_the_same_order():
     train, *queries = (fl.detect(view(canvas, k * dx, k * dy), sift)[1] for k in range(3))
     queries.append(fl.detect(np.ascontiguousarray(view(canvas, 0)[40:200, 60:260]), sift)[1])  # a template
     queries.append(np.concatenate([queries[0][:300], queries[0][:300]]))  # equal distances: the first query wins
-    for flann_index in ("kdtree", "kmeans"):
+    for flann_index in ("linear", "kdtree", "kmeans"):
         params = fl.Params(flann_index=flann_index)
-        index = fl.build_index(train, params)  # built once, searched by every query below
+        index = fl.build_index(train, params)  # built once, searched by every query below (None for linear)
         for query in queries:
             expected = _fresh_matcher_matches(query, train, params)
             assert len(expected[0]) > 100
@@ -292,7 +294,8 @@ def test_the_benchmark_streams_give_the_recorded_selections(bench_ticks):
     assert {c: (tracking[c], identification[c]) for c in two} == RECORDED_KMEANS_RANSAC
 
 
-def test_cameras_in_threads_give_exactly_the_sequential_result():
+@pytest.mark.parametrize("flann_index", ["linear", "kmeans"])
+def test_cameras_in_threads_give_exactly_the_sequential_result(flann_index):
     rate_hz, dx, n_ticks = 5.0, 4, 7
     rng = np.random.default_rng(9)
     canvases = [texture(rng, H, W + 2 * dx * n_ticks, 4.0) for _ in range(3)]  # cam_i moves i * dx px per tick
@@ -307,7 +310,8 @@ def test_cameras_in_threads_give_exactly_the_sequential_result():
         ticks.append(frames)
     runs = []
     for workers in (1, 3):
-        policy = fl.FeatureLifetimeSelector(segment_s=0.6, template=template, ransac=True, workers=workers)
+        policy = fl.FeatureLifetimeSelector(segment_s=0.6, template=template, ransac=True, workers=workers,
+                                            flann_index=flann_index)
         policy.reset(cameras, "cam_1", rate_hz)
         runs.append([policy.step(frames) for frames in ticks])
     for sequential, threaded in zip(*runs, strict=True):
@@ -330,21 +334,47 @@ def test_cameras_in_threads_give_exactly_the_sequential_result():
     assert len(closed) == 2 and closed[-1].identification_ranking[0] == "cam_3"
 
 
-# --- The paper's K-means tree as the default, its parameters, and the ablation without the filter.
+# --- The exact search as the default, the paper's K-means tree and its parameters, and the ablation without the
+# filter.
 
 
 def test_the_default_index_is_the_papers_kmeans_tree_with_flanns_defaults():
-    params = fl.Params()
-    assert params.flann_index == "kmeans"
-    assert fl.index_params(params) == {"algorithm": 2, "branching": 32, "iterations": 11}
+    assert fl.Params().flann_index == "kmeans"
+    linear = fl.Params(flann_index="linear")
+    assert fl.index_params(linear) == {"algorithm": 0}  # FLANN_INDEX_LINEAR, for the reference matcher
+    assert fl.build_index(np.random.default_rng(0).random((64, 128), dtype=np.float32), linear) is None
+    kmeans = fl.Params()
+    assert fl.index_params(kmeans) == {"algorithm": 2, "branching": 32, "iterations": 11}
     assert fl.index_params(fl.Params(flann_index="kdtree")) == {"algorithm": 1, "trees": 5}
-    index = fl.build_index(np.random.default_rng(0).random((64, 128), dtype=np.float32), params)
+    index = fl.build_index(np.random.default_rng(0).random((64, 128), dtype=np.float32), kmeans)
     assert index.flann.getAlgorithm() == 2  # FLANN_INDEX_KMEANS, the id OpenCV 5 no longer exports
+
+
+def test_the_exact_search_gives_brute_force_neighbours_and_distances_to_the_bit():
+    """SIFT's descriptors are whole numbers in float32, so the matrix-product distances are those of a direct sum."""
+    dx, dy = SHIFT_XY_PX
+    canvas = texture(np.random.default_rng(5), H + dy, W + dx)
+    sift = fl.make_sift(fl.Params())
+    _, train = fl.detect(view(canvas, 0, 0), sift)
+    _, query = fl.detect(view(canvas, dx, dy), sift)
+    np.testing.assert_array_equal(train, np.round(train))  # the premise: whole-valued descriptors
+    neighbours, squared = fl.exact_two_nearest(query, train)
+    pairs = cv2.BFMatcher(cv2.NORM_L2).knnMatch(query, train, k=2)
+    np.testing.assert_array_equal(neighbours, [[p[0].trainIdx, p[1].trainIdx] for p in pairs])
+    np.testing.assert_array_equal(np.sqrt(squared), np.float32([[p[0].distance, p[1].distance] for p in pairs]))
+    flann_neighbours, flann_squared = cv2.flann_Index(train, {"algorithm": 0}).knnSearch(query, 2, params={})
+    np.testing.assert_array_equal(neighbours, flann_neighbours)
+    np.testing.assert_array_equal(squared, flann_squared)
+    # of two equal train descriptors the lower index comes first, and the ratio test rejects the tie
+    doubled = np.concatenate([train[:1], train])
+    neighbours, squared = fl.exact_two_nearest(train[:1], doubled)
+    assert neighbours.tolist() == [[0, 1]] and squared.tolist() == [[0.0, 0.0]]
+    assert len(fl.ratio_matches(train[:1], doubled, fl.Params())[0]) == 0
 
 
 @pytest.mark.parametrize("field, value", [("flann_branching", 1), ("flann_iterations", 0), ("flann_iterations", -2),
                                           ("flann_checks", 0), ("flann_trees", 0), ("flann_branching", 8.0),
-                                          ("lifetime_speed_filter", "no")])
+                                          ("lifetime_speed_filter", "no"), ("flann_index", "brute")])
 def test_bad_flann_parameters_are_refused(field, value):
     with pytest.raises(ValueError, match=field):
         fl.Params(**{field: value})

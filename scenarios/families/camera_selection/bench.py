@@ -2,10 +2,13 @@
 
 Four synthetic 320 x 240 grey streams (blurred-noise textures, one per camera, with sensor noise) move by known
 amounts: front still, back 0.5 px/frame, left 3 px/frame, right 6 px/frame, so both methods see static and
-moving features. Every method runs on the same frames in the same process, and the naive way sits beside the
-chosen one: the velocity map with dense Farneback flow over the whole image instead of sparse LK at the ORB
-keypoints. Both methods run once one camera after another (the default) and once with cameras in threads
-(`workers`). The first tick is not timed (no frame pair yet, and OpenCV's lazy initialisation).
+moving features. Every method runs on the same frames in the same process, the variants of a method taking turns
+tick by tick (`ms_per_frame`), and the naive way sits beside the chosen one: the velocity map with dense Farneback
+flow over the whole image instead of sparse LK at the ORB keypoints, and feature lifetime with the paper's FLANN
+K-means tree, built for every frame, instead of the exact search (algorithms/camera_selection/feature_lifetime.py,
+"Nearest neighbours"). Both methods run once one camera after another (the default) and once with the cameras in
+two threads (`workers`, one per core of the development machine). The first tick is not timed (no frame pair yet,
+and OpenCV's lazy initialisation).
 
 The `*_ms_per_image` entries split one camera's work into its parts, timed one after another on the first
 `parts_ticks` ticks after the first: what bounds each method's time per 4-camera frame (4 images).
@@ -59,20 +62,27 @@ def synthetic_streams(frames: int, seed: int) -> list[dict[str, Frame]]:
     return ticks
 
 
-def ms_per_frame(policy: SelectionPolicy, ticks: Sequence[Mapping[str, Frame]], cameras: Sequence[str]) -> float:
-    """Median wall milliseconds of policy.step over all ticks but the first.
+def ms_per_frame(
+    policies: Mapping[str, SelectionPolicy], ticks: Sequence[Mapping[str, Frame]], cameras: Sequence[str]
+) -> dict[str, float]:
+    """Median wall milliseconds of each policy's step over all ticks but the first, the policies taking turns at
+    every tick.
 
-    The median, not the mean: on a shared CI machine a few ticks stall behind other processes, and the median
-    is what a tick costs when the method has the cores it needs.
+    Taking turns puts a slow spell of a shared machine on all of them alike, so the ratios of the rows hold where
+    their absolute values wander (policies timed one after another drifted apart by up to 1.4x between two runs on
+    the 2-core development machine). The median, not the mean: on a shared CI machine a few ticks stall behind
+    other processes, and the median is what a tick costs when the method has the cores it needs.
     """
-    policy.reset(cameras, cameras[0], RATE_HZ)
-    policy.step(ticks[0])
-    times_ms = []
+    for policy in policies.values():
+        policy.reset(cameras, cameras[0], RATE_HZ)
+        policy.step(ticks[0])
+    times_ms: dict[str, list[float]] = {name: [] for name in policies}
     for frames in ticks[1:]:
-        start = time.perf_counter()
-        policy.step(frames)
-        times_ms.append((time.perf_counter() - start) * 1e3)
-    return float(np.median(times_ms))
+        for name, policy in policies.items():
+            start = time.perf_counter()
+            policy.step(frames)
+            times_ms[name].append((time.perf_counter() - start) * 1e3)
+    return {name: float(np.median(times)) for name, times in times_ms.items()}
 
 
 def _median_ms(seconds: Sequence[float]) -> float:
@@ -85,16 +95,21 @@ def feature_lifetime_parts(
     """Median milliseconds per image of each part of feature_lifetime's per-camera work, and its feature count.
 
     The parts are those of feature_lifetime.measure_camera and step: SIFT (detection alone is timed once more to
-    split it from the descriptors), the frame's FLANN index, the search of the previous frame's index, the
-    template's search of this frame's index, and the labels. The first tick only primes the previous frames.
+    split it from the descriptors), the search of the previous frame's descriptors, the template's search of this
+    frame's, and the labels, with the default exact search; then the same searches with the paper's K-means tree
+    (`kmeans_*`: the tree over the frame's descriptors, and the two searches of it). The first tick only primes
+    the previous frames.
     """
     params = fl.Params(template=template)
+    kmeans = fl.Params(template=template, flann_index="kmeans")
     sift = fl.make_sift(params)
     tmpl = fl.make_template(template, sift)
-    names = ("sift_detect", "sift_detect_and_describe", "flann_build", "match_previous", "match_template", "labels")
+    names = ("sift_detect", "sift_detect_and_describe", "match_previous", "match_template", "labels",
+             "kmeans_build", "kmeans_match_previous", "kmeans_match_template")
     times: dict[str, list[float]] = {name: [] for name in names}
     features: list[int] = []
     prev: dict[str, fl.Features | None] = {name: None for name in cameras}
+    prev_tree: dict[str, fl.Index | None] = {name: None for name in cameras}
     next_label = 0
     for k, frames in enumerate(ticks):
         for name in cameras:
@@ -104,17 +119,23 @@ def feature_lifetime_parts(
             t1 = time.perf_counter()
             keypoints_px, descriptors = fl.detect(grey, sift)
             t2 = time.perf_counter()
-            index = fl.build_index(descriptors, params)
-            t3 = time.perf_counter()
             matches = fl.match_previous(prev[name], descriptors, params)
+            t3 = time.perf_counter()
+            fl.identification_count(keypoints_px, descriptors, tmpl, params)
             t4 = time.perf_counter()
-            fl.identification_count(keypoints_px, descriptors, tmpl, params, index)
+            labelled, next_label = fl.label_features(prev[name], keypoints_px, descriptors, matches, next_label)
             t5 = time.perf_counter()
-            prev[name], next_label = fl.label_features(prev[name], keypoints_px, descriptors, matches, next_label,
-                                                       index)
+            tree = fl.build_index(descriptors, kmeans)
             t6 = time.perf_counter()
+            if prev[name] is not None:
+                fl.ratio_matches(descriptors, prev[name].descriptors, kmeans, prev_tree[name])
+            t7 = time.perf_counter()
+            fl.identification_count(keypoints_px, descriptors, tmpl, kmeans, tree)
+            t8 = time.perf_counter()
+            prev[name], prev_tree[name] = labelled, tree
             if k > 0:
-                for part, seconds in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5), strict=True):
+                for part, seconds in zip(names, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5, t7 - t6,
+                                                 t8 - t7), strict=True):
                     times[part].append(seconds)
                 features.append(len(descriptors))
     out = {f"feature_lifetime_{part}_ms_per_image": _median_ms(times[part]) for part in names}
@@ -204,12 +225,14 @@ def bench_algorithms(frames: int = 60, seed: int = 0, parts_ticks: int = 10) -> 
     ticks = synthetic_streams(frames, seed)
     cameras = tuple(SHIFT_PX_PER_FRAME)
     template = np.ascontiguousarray(ticks[0]["front"].image[60:180, 80:240])  # an object the front camera sees
-    sparse = ms_per_frame(VelocityMapSelector(), ticks, cameras)
-    sparse_2_threads = ms_per_frame(VelocityMapSelector(workers=2), ticks, cameras)
-    dense = ms_per_frame(VelocityMapSelector(flow="farneback"), ticks, cameras)
-    lifetime = ms_per_frame(FeatureLifetimeSelector(template=template), ticks, cameras)
-    lifetime_threads = ms_per_frame(FeatureLifetimeSelector(template=template, workers=len(cameras)), ticks, cameras)
-    naive_count = ms_per_frame(MostFeatures(), ticks, cameras)
+    velocity = ms_per_frame({"sparse": VelocityMapSelector(), "2_threads": VelocityMapSelector(workers=2),
+                             "dense": VelocityMapSelector(flow="farneback")}, ticks, cameras)
+    sparse, dense = velocity["sparse"], velocity["dense"]
+    lifetime = ms_per_frame({"exact": FeatureLifetimeSelector(template=template),
+                             "2_threads": FeatureLifetimeSelector(template=template, workers=2),
+                             "kmeans": FeatureLifetimeSelector(template=template, flann_index="kmeans")},
+                            ticks, cameras)
+    baselines = ms_per_frame({"most_features": MostFeatures(), "motion_energy": MotionEnergy()}, ticks, cameras)
     parts = ticks[: max(2, min(frames, parts_ticks + 1))]
     frame_period_ms = 1e3 / RATE_HZ
     return {
@@ -218,16 +241,18 @@ def bench_algorithms(frames: int = 60, seed: int = 0, parts_ticks: int = 10) -> 
         "opencv_threads": float(cv2.getNumThreads()),
         "frame_period_ms_at_18fps": frame_period_ms,
         "velocity_map_ms_per_frame": sparse,
-        "velocity_map_2_threads_ms_per_frame": sparse_2_threads,
+        "velocity_map_2_threads_ms_per_frame": velocity["2_threads"],
         "velocity_map_dense_flow_ms_per_frame": dense,
         "velocity_map_dense_over_sparse": dense / sparse,
         "velocity_map_fraction_of_frame_period": sparse / frame_period_ms,
         **velocity_map_parts(parts, cameras),
-        "feature_lifetime_ms_per_frame": lifetime,
-        f"feature_lifetime_{len(cameras)}_threads_ms_per_frame": lifetime_threads,
+        "feature_lifetime_ms_per_frame": lifetime["exact"],
+        "feature_lifetime_2_threads_ms_per_frame": lifetime["2_threads"],
+        "feature_lifetime_kmeans_tree_ms_per_frame": lifetime["kmeans"],
+        "feature_lifetime_kmeans_tree_over_exact": lifetime["kmeans"] / lifetime["exact"],
         **feature_lifetime_parts(parts, cameras, template),
-        "most_features_ms_per_frame": naive_count,
-        "motion_energy_ms_per_frame": ms_per_frame(MotionEnergy(), ticks, cameras),
+        "most_features_ms_per_frame": baselines["most_features"],
+        "motion_energy_ms_per_frame": baselines["motion_energy"],
         **localiser_parts(min(frames, 30), seed),
     }
 
