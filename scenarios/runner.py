@@ -182,13 +182,13 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
     truth_needs = _truth_needs(family, spec, rerun_path)
     if from_cache is not None:
         from_cache.check(observation_key(spec, seed), asdict(truth_needs))
-    # A replay builds the world (the scorer's geom lookups, the calibration) but no renderer.
     config = sensor_config(spec, truth_needs)
     if truth_needs.segmentation and not (family.truth_needs(spec).segmentation or spec.sensors.segmentation):
         # Only the recording wants segmentation, and it logs every (image_every x segmentation_every)-th frame's.
         config = replace(config, segmentation_every=spec.record.image_every * spec.record.segmentation_every)
     # What a stream cache of this run holds: segmentation of a fraction of the frames is none a scorer could use.
     cached_truth = {**asdict(truth_needs), "segmentation": truth_needs.segmentation and config.segmentation_every == 1}
+    # A replay builds the world (the scorer's geom lookups, the calibration) but no renderer.
     suite = SensorSuite(world, config, scenario=spec.name, seed=seed, render=from_cache is None)
     try:
         if result.provenance is not None and getattr(suite, "renderer", None) is not None:

@@ -3,10 +3,10 @@
 Four synthetic 320 x 240 grey streams (blurred-noise textures, one per camera, with sensor noise) move by known
 amounts: front still, back 0.5 px/frame, left 3 px/frame, right 6 px/frame, so both methods see static and
 moving features. Every method runs on the same frames in the same process, the variants of a method taking turns
-tick by tick (`ms_per_frame`), and the naive way sits beside the chosen one: the velocity map with dense Farneback
-flow over the whole image instead of sparse LK at the ORB keypoints, and feature lifetime with the paper's FLANN
-K-means tree, built for every frame, instead of the exact search (algorithms/camera_selection/feature_lifetime.py,
-"Nearest neighbours"). Both methods run once one camera after another (the default) and once with the cameras in
+tick by tick (`ms_per_frame`), and a naive or other way sits beside the default one: the velocity map with dense
+Farneback flow over the whole image instead of sparse LK at the ORB keypoints, and feature lifetime with the exact
+search (`flann_index: linear`) beside the paper's FLANN K-means tree, which is built for every frame
+(algorithms/camera_selection/feature_lifetime.py, "Nearest neighbours"). Both methods run once one camera after another (the default) and once with the cameras in
 two threads (`workers`, one per core of the development machine). The first tick is not timed (no frame pair yet,
 and OpenCV's lazy initialisation).
 
@@ -96,15 +96,15 @@ def feature_lifetime_parts(
 
     The parts are those of feature_lifetime.measure_camera and step: SIFT (detection alone is timed once more to
     split it from the descriptors), the search of the previous frame's descriptors, the template's search of this
-    frame's, and the labels, with the default exact search; then the same searches with the paper's K-means tree
-    (`kmeans_*`: the tree over the frame's descriptors, and the two searches of it). The first tick only primes
+    frame's, and the labels, with the exact search (`exact_*`); then the same searches with the paper's K-means tree,
+    the default (`kmeans_*`: the tree over the frame's descriptors, and the two searches of it). The first tick only primes
     the previous frames.
     """
-    params = fl.Params(template=template)
+    params = fl.Params(template=template, flann_index="linear")
     kmeans = fl.Params(template=template, flann_index="kmeans")
     sift = fl.make_sift(params)
     tmpl = fl.make_template(template, sift)
-    names = ("sift_detect", "sift_detect_and_describe", "match_previous", "match_template", "labels",
+    names = ("sift_detect", "sift_detect_and_describe", "exact_match_previous", "exact_match_template", "labels",
              "kmeans_build", "kmeans_match_previous", "kmeans_match_template")
     times: dict[str, list[float]] = {name: [] for name in names}
     features: list[int] = []
@@ -228,9 +228,9 @@ def bench_algorithms(frames: int = 60, seed: int = 0, parts_ticks: int = 10) -> 
     velocity = ms_per_frame({"sparse": VelocityMapSelector(), "2_threads": VelocityMapSelector(workers=2),
                              "dense": VelocityMapSelector(flow="farneback")}, ticks, cameras)
     sparse, dense = velocity["sparse"], velocity["dense"]
-    lifetime = ms_per_frame({"exact": FeatureLifetimeSelector(template=template),
+    lifetime = ms_per_frame({"kmeans": FeatureLifetimeSelector(template=template),
                              "2_threads": FeatureLifetimeSelector(template=template, workers=2),
-                             "kmeans": FeatureLifetimeSelector(template=template, flann_index="kmeans")},
+                             "exact": FeatureLifetimeSelector(template=template, flann_index="linear")},
                             ticks, cameras)
     baselines = ms_per_frame({"most_features": MostFeatures(), "motion_energy": MotionEnergy()}, ticks, cameras)
     parts = ticks[: max(2, min(frames, parts_ticks + 1))]
@@ -246,9 +246,9 @@ def bench_algorithms(frames: int = 60, seed: int = 0, parts_ticks: int = 10) -> 
         "velocity_map_dense_over_sparse": dense / sparse,
         "velocity_map_fraction_of_frame_period": sparse / frame_period_ms,
         **velocity_map_parts(parts, cameras),
-        "feature_lifetime_ms_per_frame": lifetime["exact"],
+        "feature_lifetime_ms_per_frame": lifetime["kmeans"],
         "feature_lifetime_2_threads_ms_per_frame": lifetime["2_threads"],
-        "feature_lifetime_kmeans_tree_ms_per_frame": lifetime["kmeans"],
+        "feature_lifetime_exact_ms_per_frame": lifetime["exact"],
         "feature_lifetime_kmeans_tree_over_exact": lifetime["kmeans"] / lifetime["exact"],
         **feature_lifetime_parts(parts, cameras, template),
         "most_features_ms_per_frame": baselines["most_features"],
