@@ -140,6 +140,8 @@ def run(spec_or_name: ScenarioSpec | str | Path, *, seed: int | None = None, out
 
     rerun_path = Path(rerun) if rerun is not None else None
     reader = None
+    if cache is not None or from_cache is not None:
+        runner.check_replayable(spec, option="--cache" if cache is not None else "--from-cache")
     if from_cache is not None:
         from rigbench.scenarios.stream_cache import StreamReader
 

@@ -30,7 +30,13 @@ from rigbench.scenarios.families.base import TruthRequest
 from rigbench.scenarios.motion import Motion
 from rigbench.scenarios.provenance import gl_renderer, run_provenance
 from rigbench.scenarios.spec import ScenarioSpec, compare
-from rigbench.scenarios.stream_cache import StreamReader, StreamWriter, encode_commands, observation_key
+from rigbench.scenarios.stream_cache import (
+    CacheError,
+    StreamReader,
+    StreamWriter,
+    encode_commands,
+    observation_key,
+)
 from rigbench.sim.ptz import ptz_heads
 from rigbench.sim.seeding import rng_for
 from rigbench.sim.sensors import SensorSuite
@@ -148,12 +154,21 @@ def run(spec: ScenarioSpec, *, seed: int | None = None, out_dir: Path | None = N
     return result
 
 
+def check_replayable(spec: ScenarioSpec, *, families: FamilyRegistry = FAMILIES, option: str = "--cache") -> None:
+    """Raise stream_cache.CacheError when the scenario's family cannot be scored from a stream cache."""
+    family = families.for_scorer(spec.scorer)
+    if family.not_replayable is not None:
+        raise CacheError(spec.name, option, f"family {family.name} cannot be replayed from a stream cache: "
+                         f"{family.not_replayable}")
+
+
 def check_cache(spec: ScenarioSpec, seed: int | None, reader: StreamReader, *, rerun_path: Path | None = None,
                 families: FamilyRegistry = FAMILIES) -> None:
     """Raise stream_cache.CacheError (bad input) unless the cache was made from this scenario's observations and holds
     the truth its scorer needs: before any simulation."""
     seed = spec.seed if seed is None else seed
     family = families.for_scorer(spec.scorer)
+    check_replayable(spec, families=families, option="--from-cache")
     prepared = family.prepare(spec, seed)
     reader.check(observation_key(prepared, seed), asdict(_truth_needs(family, prepared, rerun_path)))
 

@@ -175,6 +175,9 @@ class Family:
       make_record_views: the family's Rerun views for one run, or None.
       bench: `rigbench bench <name>` entries: name -> function(**options) -> dict of figures; its docstring is the
         command's help and its keyword arguments (with defaults) its options.
+      not_replayable: None when the scorer reads only the observations and the Truth it is handed, so a stream
+        cache (scenarios/stream_cache.py) can stand in for a live run; otherwise why not (what it reads from the
+        live world), and `--cache` / `--from-cache` are refused with that reason.
     """
 
     name: str
@@ -188,6 +191,7 @@ class Family:
     figures: tuple[str, ...] = ()
     make_record_views: Callable[[RunContext], RecordViews] | None = None
     bench: Mapping[str, Callable[..., dict]] = field(default_factory=dict)
+    not_replayable: str | None = None
 
     def __post_init__(self) -> None:
         for scorer, metrics in self.scorers.items():

@@ -153,3 +153,12 @@ def test_a_closed_loop_method_that_commands_otherwise_is_stopped(tmp_path: Path)
     other = run(load(str(path), ["toy.v_m_s=0.2"], families=registry), families=registry,
                 from_cache=StreamReader(tmp_path / "cache"))
     assert other.status == "error" and "CacheReplayError" in other.error and "commanded" in other.error
+
+
+def test_a_family_whose_scorer_reads_the_live_world_is_refused(tmp_path: Path) -> None:
+    # the recognition scorer counts collisions from the stepped world's contacts, which no cache holds
+    for option, kwargs in (("--cache", {"cache": tmp_path / "c"}), ("--from-cache", {"from_cache": tmp_path})):
+        with pytest.raises(CacheError) as info:
+            api.run("recognition/room5", **kwargs)
+        assert info.value.field == option and "contacts" in info.value.message
+    assert not (tmp_path / "c").exists()
