@@ -18,14 +18,18 @@ from typing import Any
 from rigbench.scenarios.batch.execute import run_batch
 from rigbench.scenarios.batch.plan import Plan, expand
 from rigbench.scenarios.batch.table import TIMING_COLUMNS
+from rigbench.scenarios.gate import is_timing_metric
 
 
 def _metrics_by_run(out_dir: Path) -> dict[str, dict[str, float]]:
+    """Each run's metrics without those that depend on the wall clock (the gate's `is_timing_metric`: `rtf`, and a
+    family's timings such as recognition's `segmentation_ms`), which differ between any two runs."""
     out = {}
     for path in sorted((out_dir / "runs").rglob("metrics.json")):
         doc = json.loads(path.read_text())
         out[path.parent.relative_to(out_dir / "runs").as_posix()] = {
-            k: v for k, v in doc["metrics"].items() if k not in TIMING_COLUMNS} | {"status": doc["status"]}
+            k: v for k, v in doc["metrics"].items()
+            if k not in TIMING_COLUMNS and not is_timing_metric(k, doc.get("scorer"))} | {"status": doc["status"]}
     return out
 
 

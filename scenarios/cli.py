@@ -429,7 +429,11 @@ def bench_scenario_cmd(
     from rigbench.scenarios.bench_cache import bench_scenario
 
     _load_or_exit(scenario, [])
-    _report(bench_scenario(scenario, seed=seed), json_out)
+    try:
+        result = bench_scenario(scenario, seed=seed)
+    except ScenarioError as exc:  # a family that a stream cache cannot stand in for
+        _bad_input(exc)
+    _report(result, json_out)
 
 
 def _report(result: dict, json_out: bool) -> None:

@@ -60,8 +60,9 @@ except ImportError:  # pragma: no cover - depends on the Python version
 
 FORMAT, VERSION = "rigbench-stream", 1
 RECORDS_PER_CHUNK = 64
-# Zstandard level 1: noisy grey images and depth barely compress at any level, and level 1 writes 3-4x faster than
-# zlib's fastest with a similar size on them (measured on 320 x 240 frames; the clean renders shrink 100x at any level).
+# Zstandard level 1, speed over size: on 320 x 240 frames it wrote noisy grey images 10x and noisy depth 2.4x faster
+# than zlib's level 1 and read them 3-7x faster, at 0.80 and 0.76 of their raw size against zlib's 0.68 and 0.41
+# (the clean renders and the segmentation shrink about 100x either way). A cache is written once and read many times.
 ZSTD_LEVEL = 1
 # The scenario's fields that decide what the sensors deliver; family sections (the method, the oracle) and criteria do
 # not. `name` is here because every noise stream is seeded from (name, seed, sensor).
@@ -104,13 +105,12 @@ class _Blob:
 
     def __init__(self) -> None:
         self.buffer = io.BytesIO()
-        self._compressor_level = ZSTD_LEVEL
 
     def put(self, array: np.ndarray) -> dict[str, Any]:
         array = np.asarray(array)
         if array.dtype.kind not in "biuf":
             raise TypeError(f"a stream cache holds numeric arrays only, not {array.dtype}")
-        packed = zstd.compress(np.ascontiguousarray(array).tobytes(), self._compressor_level)
+        packed = zstd.compress(np.ascontiguousarray(array).tobytes(), ZSTD_LEVEL)
         offset = self.buffer.tell()
         self.buffer.write(packed)
         return {"@": [offset, len(packed)], "dtype": array.dtype.str, "shape": list(array.shape)}
