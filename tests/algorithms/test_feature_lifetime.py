@@ -350,13 +350,19 @@ def test_the_default_index_is_the_papers_kmeans_tree_with_flanns_defaults():
     assert index.flann.getAlgorithm() == 2  # FLANN_INDEX_KMEANS, the id OpenCV 5 no longer exports
 
 
-def test_the_exact_search_gives_brute_force_neighbours_and_distances_to_the_bit():
-    """SIFT's descriptors are whole numbers in float32, so the matrix-product distances are those of a direct sum."""
+def _two_frames_descriptors(seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """SIFT descriptors of two frames of a texture translated by SHIFT_XY_PX: (train, query)."""
     dx, dy = SHIFT_XY_PX
-    canvas = texture(np.random.default_rng(5), H + dy, W + dx)
+    canvas = texture(np.random.default_rng(seed), H + dy, W + dx)
     sift = fl.make_sift(fl.Params())
     _, train = fl.detect(view(canvas, 0, 0), sift)
     _, query = fl.detect(view(canvas, dx, dy), sift)
+    return train, query
+
+
+def test_the_exact_search_gives_brute_force_neighbours_and_distances_to_the_bit():
+    """SIFT's descriptors are whole numbers in float32, so the matrix-product distances are those of a direct sum."""
+    train, query = _two_frames_descriptors(5)
     np.testing.assert_array_equal(train, np.round(train))  # the premise: whole-valued descriptors
     neighbours, squared = fl.exact_two_nearest(query, train)
     pairs = cv2.BFMatcher(cv2.NORM_L2).knnMatch(query, train, k=2)
@@ -369,7 +375,7 @@ def test_the_exact_search_gives_brute_force_neighbours_and_distances_to_the_bit(
     doubled = np.concatenate([train[:1], train])
     neighbours, squared = fl.exact_two_nearest(train[:1], doubled)
     assert neighbours.tolist() == [[0, 1]] and squared.tolist() == [[0.0, 0.0]]
-    assert len(fl.ratio_matches(train[:1], doubled, fl.Params())[0]) == 0
+    assert len(fl.ratio_matches(train[:1], doubled, fl.Params(flann_index="linear"))[0]) == 0
 
 
 @pytest.mark.parametrize("field, value", [("flann_branching", 1), ("flann_iterations", 0), ("flann_iterations", -2),
@@ -382,11 +388,7 @@ def test_bad_flann_parameters_are_refused(field, value):
 
 def test_both_indexes_find_the_exact_neighbours_for_most_queries():
     """Against brute-force 2-NN (the truth the approximate search estimates), on two frames of a translating texture."""
-    dx, dy = SHIFT_XY_PX
-    canvas = texture(np.random.default_rng(4), H + dy, W + dx)
-    sift = fl.make_sift(fl.Params())
-    _, train = fl.detect(view(canvas, 0, 0), sift)
-    _, query = fl.detect(view(canvas, dx, dy), sift)
+    train, query = _two_frames_descriptors(4)
     exact = cv2.BFMatcher(cv2.NORM_L2).knnMatch(query, train, k=2)
     exact_first = np.array([pair[0].trainIdx for pair in exact])
     for flann_index in ("kmeans", "kdtree"):
