@@ -154,7 +154,8 @@ def encode_truth(truth: Any, blob: _Blob) -> dict[str, Any]:
             "T_world_camera": _arrays(blob, truth.T_world_camera),
             "segmentation": _arrays(blob, truth.segmentation),
             "T_world_object": _arrays(blob, truth.T_world_object),
-            "depth_m": _arrays(blob, truth.depth_m), "image_clean": _arrays(blob, truth.image_clean)}
+            "depth_m": _arrays(blob, truth.depth_m), "image_clean": _arrays(blob, truth.image_clean),
+            "contacts": blob.put(truth.contacts)}
 
 
 def encode_commands(commands: Commands) -> dict[str, Any] | None:

@@ -46,6 +46,8 @@ class Truth:
     image_clean: Mapping[str, npt.NDArray[np.uint8]] = field(default_factory=dict)
     # sensor name -> (H, W) bool: the pixel shows static scene geometry (with segmentation only)
     static_mask: Mapping[str, npt.NDArray[np.bool_]] = field(default_factory=dict)
+    # (N, 2) geom ids of the contacts at this instant (collision scoring)
+    contacts: npt.NDArray[np.int32] = field(default_factory=lambda: np.zeros((0, 2), np.int32))
 
 
 def actor_name(body_name: str, mocap: bool) -> str:

@@ -316,7 +316,8 @@ class SensorSuite:
                                         {c: world.names.cameras[c] for c in self._cameras}),
             segmentation=segmentation,
             T_world_object=free_body_poses(world.model, world.data, world.names.robot),
-            depth_m=depth_m or {}, image_clean=image_clean or {})
+            depth_m=depth_m or {}, image_clean=image_clean or {},
+            contacts=np.array(world.data.contact.geom[:world.data.ncon], np.int32).reshape(-1, 2))
 
     def replayed_truth(self, doc: dict) -> Truth:
         """Truth as a stream cache holds it (scenarios/stream_cache.py: arrays decoded), with the visibility and
@@ -325,7 +326,7 @@ class SensorSuite:
         return self._truth(stamp_s=doc["stamp_s"], tick=doc["tick"], T_world_base=doc["T_world_base"],
                            base_pose=None if pose is None else Pose2D(*pose), T_world_camera=doc["T_world_camera"],
                            segmentation=doc["segmentation"], T_world_object=doc["T_world_object"],
-                           depth_m=doc["depth_m"], image_clean=doc["image_clean"])
+                           depth_m=doc["depth_m"], image_clean=doc["image_clean"], contacts=doc["contacts"])
 
     def _truth(self, *, segmentation: dict[str, np.ndarray], **fields) -> Truth:
         # Derived on first reading: a scorer that reads neither (or a recording that logs every 16th frame) does not

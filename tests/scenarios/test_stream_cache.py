@@ -30,8 +30,10 @@ from rigbench.scenarios.stream_cache import (
     StreamReader,
     StreamWriter,
     _Blob,
+    _decode_tree,
     decode_observation,
     encode_observation,
+    encode_truth,
 )
 from tests.scenarios.toy_family.family import FAMILY as TOY
 
@@ -156,9 +158,70 @@ def test_a_closed_loop_method_that_commands_otherwise_is_stopped(tmp_path: Path)
 
 
 def test_a_family_whose_scorer_reads_the_live_world_is_refused(tmp_path: Path) -> None:
-    # the recognition scorer counts collisions from the stepped world's contacts, which no cache holds
-    for option, kwargs in (("--cache", {"cache": tmp_path / "c"}), ("--from-cache", {"from_cache": tmp_path})):
-        with pytest.raises(CacheError) as info:
-            api.run("recognition/room5", **kwargs)
-        assert info.value.field == option and "contacts" in info.value.message
-    assert not (tmp_path / "c").exists()
+    from dataclasses import replace
+
+    from rigbench.scenarios.runner import check_replayable
+
+    registry = FamilyRegistry([*FAMILIES, replace(TOY, not_replayable="its scorer reads the world's contacts")])
+    doc = {"name": "toy/closed_loop", "duration_s": 6.0, "scorer": "toy_closed_loop",
+           "world": {"scene": "lab", "robot": "patrolbot"}, "rig": None, "toy": {"v_m_s": 0.3}}
+    path = tmp_path / "toy.yaml"
+    path.write_text(json.dumps(doc))
+    spec = load(str(path), families=registry)
+    with pytest.raises(CacheError) as info:
+        check_replayable(spec, families=registry, option="--from-cache")
+    assert info.value.field == "--from-cache" and "contacts" in info.value.message
+    check_replayable(load(str(path), families=FamilyRegistry([*FAMILIES, TOY])),
+                     families=FamilyRegistry([*FAMILIES, TOY]))  # the toy family itself is replayable
+
+
+def test_truth_round_trips_bit_for_bit_with_its_contacts() -> None:
+    from rigbench.scenarios.build import build_world, sensor_config
+    from rigbench.sim.sensors import SensorSuite
+
+    spec = load("drive/office_loop", ["rig.width_px=80", "rig.height_px=60", "rig.focal_px=61.75", "cameras=[]"])
+    world = build_world(spec, 0).world
+    suite = SensorSuite(world, replace_config(sensor_config(spec)), scenario=spec.name, seed=0)
+    try:
+        truth = None
+        for step in range(200):  # past the first steps, when the robot settles onto its wheels
+            _, truth = suite.capture(step)
+            if step >= 100 and truth is not None and truth.segmentation:
+                break
+            world.step()
+        assert truth is not None and len(truth.contacts) > 0  # the wheels and casters on the floor
+        blob = _Blob()
+        doc = json.loads(json.dumps(encode_truth(truth, blob)))
+        back = suite.replayed_truth(_decode_tree(doc, blob.buffer.getvalue()))
+    finally:
+        suite.close()
+    assert np.array_equal(back.contacts, truth.contacts) and back.contacts.dtype == np.int32
+    assert np.array_equal(back.T_world_base, truth.T_world_base) and back.base_pose == truth.base_pose
+    for field in ("T_world_camera", "segmentation", "T_world_object", "static_mask"):
+        a, b = getattr(truth, field), getattr(back, field)
+        assert set(a) == set(b) and all(np.array_equal(a[k], b[k]) for k in a), field
+    assert {k: v.static_fraction for k, v in back.visibility.items()} == \
+        {k: v.static_fraction for k, v in truth.visibility.items()}
+
+
+def replace_config(config):
+    from dataclasses import replace
+
+    return replace(config, truth_segmentation=True)
+
+
+@pytest.mark.slow
+def test_a_closed_loop_recognition_run_replays_exactly(tmp_path: Path, monkeypatch) -> None:
+    """The active recognition mission drives itself (wheel commands), and its scorer counts collisions from the
+    truth's contacts: a replay with the same method gives every metric of the live run."""
+    monkeypatch.setenv("RIGBENCH_CACHE", str(tmp_path / "views"))
+    overrides = {"recognition.objects": ["trash_can", "box_small", "penguin"],
+                 "recognition.orbit.kinds": ["trash_can", "penguin"], "recognition.orbit.min_observations": 6,
+                 "recognition.orbit.max_observations": 8, "recognition.orbit.spacing_m": 4.0, "duration_s": 30.0}
+    live = api.run("recognition/active", set=overrides, seed=1, cache=tmp_path / "stream")
+    manifest = json.loads((tmp_path / "stream" / "manifest.json").read_text())
+    assert manifest["commands"], "the mission drives the robot: its commands are in the cache"
+    replay = api.run("recognition/active", set=overrides, seed=1, from_cache=tmp_path / "stream")
+    timing = {"segmentation_ms", "descriptor_ms"}
+    assert {k: v for k, v in _metrics(replay).items() if k not in timing} == \
+        {k: v for k, v in _metrics(live).items() if k not in timing}

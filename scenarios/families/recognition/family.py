@@ -66,6 +66,4 @@ FAMILY = Family(
     figures=("recognition_curve.png",),
     make_record_views=_record_views,
     bench={"recognition": _bench_recognition},
-    # scorer.py's _touching reads the contacts of the stepped world, which a replay does not step
-    not_replayable="its scorer counts collisions from the live world's contacts, which a stream cache does not hold",
 )

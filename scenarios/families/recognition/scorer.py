@@ -79,10 +79,8 @@ class RecognitionScorer:
         view = self.database.nearest_view(bearing)
         return view, abs(math.remainder(bearing - float(self.database.bearings_rad[view]), 2 * math.pi))
 
-    def _touching(self) -> bool:
-        data = self.ctx.world.data
-        for c in data.contact[:data.ncon]:
-            g1, g2 = int(c.geom1), int(c.geom2)
+    def _touching(self, truth: Truth) -> bool:
+        for g1, g2 in truth.contacts.tolist():
             if (self._robot_geoms[g1] and self.geom_object[g2] >= 0) or (self._robot_geoms[g2]
                                                                           and self.geom_object[g1] >= 0):
                 return True
@@ -103,7 +101,7 @@ class RecognitionScorer:
     def observe(self, obs: Observation, truth: Truth, output: RecognitionOutput | None) -> dict[str, float]:
         if self.rec.drive != "script":
             self._drive_path(truth, output)
-        if obs.odometry is not None and self._touching():
+        if obs.odometry is not None and self._touching(truth):
             self.collisions += 1
         seg = truth.segmentation.get(self.camera)
         if seg is None:

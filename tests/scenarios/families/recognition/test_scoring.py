@@ -108,3 +108,16 @@ def test_the_curve_and_tracks_are_written(tmp_path) -> None:
 @pytest.mark.parametrize("bearing_deg, view", [(0, 0), (20, 0), (23, 1), (350, 0), (200, 4)])
 def test_the_true_view_is_the_nearest_database_bearing(bearing_deg, view) -> None:
     assert _db().nearest_view(math.radians(bearing_deg)) == view
+
+
+def test_a_collision_is_a_contact_between_the_robot_and_an_object_in_the_truth() -> None:
+    from rigbench.sim.ground_truth import Truth
+
+    s = _scorer([])
+    s._robot_geoms = np.array([False, True, False, False])  # geom 1 is the robot's
+    s.geom_object = np.array([-1, -1, -1, 0, -1])  # geom 3 is object 0; the last slot is the background's
+    touching = {}
+    for name, pairs in {"robot-object": [[0, 2], [3, 1]], "robot-floor": [[1, 0]], "none": []}.items():
+        truth = Truth(0.0, 0, None, None, {}, {}, {}, {}, contacts=np.array(pairs, np.int32).reshape(-1, 2))
+        touching[name] = s._touching(truth)
+    assert touching == {"robot-object": True, "robot-floor": False, "none": False}
