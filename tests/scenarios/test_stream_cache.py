@@ -5,6 +5,7 @@ simulated, naming what differs; a method that commands the robot differently fro
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -158,8 +159,6 @@ def test_a_closed_loop_method_that_commands_otherwise_is_stopped(tmp_path: Path)
 
 
 def test_a_family_whose_scorer_reads_the_live_world_is_refused(tmp_path: Path) -> None:
-    from dataclasses import replace
-
     from rigbench.scenarios.runner import check_replayable
 
     registry = FamilyRegistry([*FAMILIES, replace(TOY, not_replayable="its scorer reads the world's contacts")])
@@ -181,7 +180,7 @@ def test_truth_round_trips_bit_for_bit_with_its_contacts() -> None:
 
     spec = load("drive/office_loop", ["rig.width_px=80", "rig.height_px=60", "rig.focal_px=61.75", "cameras=[]"])
     world = build_world(spec, 0).world
-    suite = SensorSuite(world, replace_config(sensor_config(spec)), scenario=spec.name, seed=0)
+    suite = SensorSuite(world, replace(sensor_config(spec), truth_segmentation=True), scenario=spec.name, seed=0)
     try:
         truth = None
         for step in range(200):  # past the first steps, when the robot settles onto its wheels
@@ -202,12 +201,6 @@ def test_truth_round_trips_bit_for_bit_with_its_contacts() -> None:
         assert set(a) == set(b) and all(np.array_equal(a[k], b[k]) for k in a), field
     assert {k: v.static_fraction for k, v in back.visibility.items()} == \
         {k: v.static_fraction for k, v in truth.visibility.items()}
-
-
-def replace_config(config):
-    from dataclasses import replace
-
-    return replace(config, truth_segmentation=True)
 
 
 @pytest.mark.slow
