@@ -242,7 +242,8 @@ class StreamReader:
         if self.manifest.get("format") != FORMAT or self.manifest.get("version") != VERSION:
             raise CacheError(str(manifest), "format", f"expected {FORMAT} version {VERSION}, found "
                              f"{self.manifest.get('format')!r} version {self.manifest.get('version')!r}")
-        for name in ("observation", "truth", "steps", "chunks", "delivered", "expected", "motion_metrics"):
+        for name in ("observation", "truth", "steps", "chunks", "delivered", "expected", "motion_metrics",
+                     "commands"):
             if name not in self.manifest:
                 raise CacheError(str(manifest), name, "missing from the manifest")
         self.commands = {int(step): doc for step, doc in self.manifest["commands"]}

@@ -111,6 +111,12 @@ def test_truth_the_scorer_needs_and_the_cache_lacks_is_refused(tmp_path: Path) -
     with pytest.raises(CacheError) as info:
         reader.check({"name": "x"}, {"segmentation": True, "true_depth": False})
     assert info.value.field == "truth" and "segmentation" in info.value.message
+    manifest = json.loads((tmp_path / "c" / "manifest.json").read_text())
+    del manifest["commands"]
+    (tmp_path / "c" / "manifest.json").write_text(json.dumps(manifest))
+    with pytest.raises(CacheError) as info:
+        StreamReader(tmp_path / "c")
+    assert info.value.field == "commands" and "missing" in info.value.message
 
 
 def test_observations_round_trip_bit_for_bit() -> None:
