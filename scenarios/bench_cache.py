@@ -36,7 +36,7 @@ def bench_cache(scenario: str = DEFAULT_SCENARIO, param: str = DEFAULT_PARAM,
     try:
         cache = folder / "stream"
         t0 = time.perf_counter()
-        api.run(scenario, cache=cache)
+        _metrics(api.run(scenario, cache=cache))  # raises if the recording run failed
         record_s = time.perf_counter() - t0
         cache_mb = sum(f.stat().st_size for f in cache.iterdir()) / 1e6
         live_s, cached_s, identical = [], [], True
