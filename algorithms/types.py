@@ -7,6 +7,8 @@ perception methods. Nothing here carries ground truth.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
+from collections.abc import Iterable
 
 import numpy as np
 import numpy.typing as npt
@@ -165,3 +167,41 @@ class Commands:
 
     wheels: WheelCommand | None = None
     ptz: dict[str, PtzCommand] = field(default_factory=dict)  # PTZ camera name -> set-point
+
+
+class Activity(StrEnum):
+    """A pedestrian's activity class, paper 002's Table 1, in order of priority (a later member outranks an earlier
+    one). One vocabulary for what the simulator's scripts make people do (their truth label), what a classifier
+    reports, and what the scorer compares: a person to whom several apply (stopped inside the area of interest) is
+    labelled with the highest-priority one, as the paper's prioritisation does.
+    """
+
+    WALKING = "walking"
+    STOPPED = "stopped"
+    RUNNING = "running"  # faster than the paper's top walking speed, 2.25 m/s (paper 002, section 3.2)
+    LOITERING = "loitering"
+    IN_AREA_OF_INTEREST = "in_area_of_interest"
+    FALLEN = "fallen"
+
+    @property
+    def priority(self) -> int:
+        """Table 1's priority level: walking 0 up to fallen 5."""
+        return _ACTIVITY_ORDER.index(self)
+
+    @classmethod
+    def parse(cls, name: str) -> Activity:
+        """The member called `name`; a ValueError that lists the vocabulary otherwise."""
+        try:
+            return cls(name)
+        except ValueError:
+            raise ValueError(f"unknown activity {name!r}; expected one of {[a.value for a in cls]}") from None
+
+
+_ACTIVITY_ORDER: tuple[Activity, ...] = tuple(Activity)
+
+WALKING_TOP_SPEED_M_S = 2.25  # paper 002, section 3.2: "experiments indicated a top walking speed of 2.25 m/s"
+
+
+def most_urgent(activities: Iterable[Activity]) -> Activity:
+    """The highest-priority activity of those that apply (Table 1); WALKING when none is given."""
+    return max(activities, key=lambda a: a.priority, default=Activity.WALKING)

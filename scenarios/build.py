@@ -36,7 +36,8 @@ def sensor_config(spec: ScenarioSpec, truth: TruthRequest = TruthRequest()) -> S
     s = spec.sensors
     return SensorConfig(encoders=encoders, odometry_rate_hz=odo.rate_hz, laser=s.laser, laser_rate_hz=s.laser_rate_hz,
                         sonar=s.sonar, sonar_rate_hz=s.sonar_rate_hz, grey_noise_sigma=s.grey_noise_sigma,
-                        truth_segmentation=s.segmentation or truth.segmentation, truth_depth=truth.true_depth)
+                        truth_segmentation=s.segmentation or truth.segmentation or truth.people,
+                        truth_depth=truth.true_depth, truth_people=truth.people)
 
 
 def waypoints_xy(spec: ScenarioSpec, world: World) -> np.ndarray:
@@ -110,6 +111,11 @@ def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str
                 actions.append(P.Loiter(a.duration_s, a.radius_m, speed_m_s=a.speed_m_s * scale))
             elif a.do == "fall":
                 actions.append(P.Fall(a.duration_s))
+            elif a.do == "lie_down":
+                actions.append(P.LieDown(a.bench, a.duration_s, speed_m_s=a.speed_m_s * scale, sit_s=a.sit_s,
+                                         lie_s=a.lie_s))
+            elif a.do == "get_up":
+                actions.append(P.GetUp(a.duration_s))
             elif a.do == "pick":
                 actions.append(P.Pick(a.body))
             elif a.do == "place":

@@ -5,6 +5,7 @@ Light on purpose (no mujoco): the loader uses it to check camera names in a scen
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Collection
 
 from rigbench.scenarios.spec import CameraEntry, ScenarioSpec
@@ -25,7 +26,10 @@ def camera_spec(entry: CameraEntry) -> CameraSpec:
         given = {"rate_hz": entry.rate_hz} if "rate_hz" in entry.model_fields_set else {}
         return presets.floor_camera(entry.name, preset=entry.floor_preset, **given)
     if entry.preset == "ptz_vcc50i":
-        return presets.ptz_vcc50i(entry.name, hfov_deg=entry.hfov_deg)
+        given = {"rate_hz": entry.rate_hz} if "rate_hz" in entry.model_fields_set else {}
+        spec = presets.ptz_vcc50i(entry.name, hfov_deg=entry.hfov_deg, **given)
+        # the head on another site than the robots' ptz_mount: a scene's rooftop bracket beside a fixed camera
+        return dataclasses.replace(spec, mount=entry.mount) if "mount" in entry.model_fields_set else spec
     return camera_from_hfov(entry.name, width_px=entry.width_px, height_px=entry.height_px, hfov_deg=entry.hfov_deg,
                             rate_hz=entry.rate_hz, kind=entry.kind, depth=entry.depth, mount=entry.mount,
                             pos_m=entry.pos_m, yaw_deg=entry.yaw_deg, pitch_deg=entry.pitch_deg)

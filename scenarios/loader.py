@@ -193,17 +193,25 @@ def _scene_bodies(scene: str) -> frozenset[str]:
     return _scene_names(scene)[1]
 
 
-def _scene_names(scene: str) -> tuple[frozenset[str], frozenset[str]]:
-    """(site names, body names) of a scene's MJCF: parsed once per file version, not once per check."""
+def _scene_geoms(scene: str) -> frozenset[str]:
+    return _scene_names(scene)[2]
+
+
+def _scene_lights(scene: str) -> frozenset[str]:
+    return _scene_names(scene)[3]
+
+
+def _scene_names(scene: str) -> tuple[frozenset[str], ...]:
+    """(site, body, geom, light) names of a scene's MJCF: parsed once per file version, not once per check."""
     path = scene_path(scene)
     return _parse_scene_names(str(path), path.stat().st_mtime_ns)
 
 
 @functools.lru_cache(maxsize=32)
-def _parse_scene_names(path: str, mtime_ns: int) -> tuple[frozenset[str], frozenset[str]]:
+def _parse_scene_names(path: str, mtime_ns: int) -> tuple[frozenset[str], ...]:
     root = ET.parse(path).getroot()
-    return (frozenset(el.get("name") for el in root.iter("site") if el.get("name")),
-            frozenset(el.get("name") for el in root.iter("body") if el.get("name")))
+    return tuple(frozenset(el.get("name") for el in root.iter(tag) if el.get("name"))
+                 for tag in ("site", "body", "geom", "light"))
 
 
 class _Places:
@@ -346,6 +354,7 @@ def load(name_or_path: str, overrides: Sequence[str] = (), *, families: FamilyRe
     _check_semantics(spec, file, family)
     family.validate(spec, file, LoadOptions(allow_plugins=allow_plugins))
     _check_people(spec, file)
+    _check_lighting(spec, file)
     _check_objects(spec, file)
     return spec
 
@@ -417,9 +426,21 @@ def _check_objects(spec: ScenarioSpec, file: str) -> None:
         names.add(obj.name)
 
 
+def _check_lighting(spec: ScenarioSpec, file: str) -> None:
+    lights = _scene_lights(spec.world.scene)
+    for i, step in enumerate(spec.world.lighting):
+        if step.light not in lights:
+            raise ScenarioError(file, f"world.lighting[{i}].light", f"scene {spec.world.scene!r} has no light "
+                                f"{step.light!r}; its named lights: {sorted(lights) or 'none'}")
+        if step.at_s >= spec.duration_s:
+            raise ScenarioError(file, f"world.lighting[{i}].at_s", f"{step.at_s:g} s is not within the run "
+                                f"({spec.duration_s:g} s)")
+
+
 def _check_people(spec: ScenarioSpec, file: str) -> None:
     sites = _scene_sites(spec.world.scene)
     bodies = _scene_bodies(spec.world.scene)
+    geoms = _scene_geoms(spec.world.scene)
     names = set()
     for i, person in enumerate(spec.people.persons):
         where = f"people.persons[{i}]"
@@ -429,6 +450,7 @@ def _check_people(spec: ScenarioSpec, file: str) -> None:
         if isinstance(person.start, str) and person.start not in sites:
             raise ScenarioError(file, f"{where}.start", f"scene {spec.world.scene!r} has no site {person.start!r}; "
                                 f"sites: {sorted(sites)}")
+        down: int | None = None
         for j, action in enumerate(person.actions):
             field = f"{where}.actions[{j}]"
             to = getattr(action, "to", None)
@@ -442,3 +464,17 @@ def _check_people(spec: ScenarioSpec, file: str) -> None:
             if body is not None and body not in bodies:
                 raise ScenarioError(file, f"{field}.body", f"scene {spec.world.scene!r} has no body {body!r}; "
                                     f"bodies: {sorted(bodies)}")
+            if action.do == "lie_down" and action.bench not in geoms:
+                benches = sorted(g for g in geoms if g.startswith("bench"))
+                raise ScenarioError(file, f"{field}.bench", f"scene {spec.world.scene!r} has no geom {action.bench!r}; "
+                                    f"benches: {benches or 'none'}")
+            # sim/people/script.py check_sequence's rule, here so that a file breaking it exits 2 before any build
+            if down is not None and action.do not in ("stand", "wait_until", "get_up"):
+                raise ScenarioError(file, f"{field}.do", f"the person is lying down (action {down}); only stand, "
+                                    "wait_until or get_up can follow")
+            if action.do in ("fall", "lie_down"):
+                down = j
+            elif action.do == "get_up":
+                if down is None:
+                    raise ScenarioError(file, f"{field}.do", "get_up needs a fall or a lie_down before it")
+                down = None

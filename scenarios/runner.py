@@ -333,7 +333,14 @@ def _run_live(loop: _Loop, spec: ScenarioSpec, world: Any, suite: SensorSuite, p
     if persons:
         from rigbench.sim.people import People
 
-        people = People(world.model, world.data, persons, rng_for(spec.name, seed, "people"))
+        people = People(world.model, world.data, persons, rng_for(spec.name, seed, "people"),
+                        loiter_s=spec.people.loiter_s)
+    lighting = None
+    if spec.world.lighting:
+        from rigbench.sim.lighting import LightSchedule, LightStep
+
+        lighting = LightSchedule.for_model(world.model, tuple(LightStep(s.light, s.at_s, s.scale)
+                                                              for s in spec.world.lighting))
     motion = Motion(spec.motion, world, waypoints_xy(spec, world) if spec.motion.kind == "waypoints" else None)
     heads = ptz_heads(world, {name: (calibration[name].intrinsics.width_px, calibration[name].intrinsics.height_px)
                               for name in world.names.ptz})
@@ -351,7 +358,11 @@ def _run_live(loop: _Loop, spec: ScenarioSpec, world: Any, suite: SensorSuite, p
         if people is not None:
             people.update(world.time_s)
             spent["people"] += clock() - t
-        obs, truth = suite.capture(step)  # its stages are counted inside the suite
+        if lighting is not None:
+            from rigbench.sim.lighting import apply_lighting
+
+            apply_lighting(world.model, lighting, world.time_s)
+        obs, truth = suite.capture(step, people)  # its stages are counted inside the suite
         loop.observe(step, obs, truth)
         t = clock()
         world.step()

@@ -41,11 +41,21 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+class LightStepSpec(_Strict):
+    """A sudden change of one of the scene's lights: from `at_s` its diffuse and ambient intensity are `scale` times
+    the scene's (sim/lighting.py). Paper 002's failure case for background subtraction (a cloud passing)."""
+
+    light: str = Field(pattern=r"^[A-Za-z0-9_][A-Za-z0-9_/-]*$", max_length=128)
+    at_s: Seconds
+    scale: Float = Field(ge=0, le=20)
+
+
 class WorldSpec(_Strict):
     scene: str = Field("office", description="a scene of scenes/ by name, or an absolute path to an MJCF file")
     robot: Literal["patrolbot", "pioneer3dx"] | None = "patrolbot"
     spawn: tuple[Coord, Coord, Angle] | None = Field(None, description="x_m, y_m, yaw_deg; default: the scene's spawn site")
     timestep_s: Float = Field(0.002, ge=1e-4, le=0.01)
+    lighting: tuple[LightStepSpec, ...] = Field((), max_length=100, description="sudden light changes during the run")
 
     @field_validator("scene")
     @classmethod
@@ -207,6 +217,24 @@ class FallSpec(_Strict):
     duration_s: Float = Field(1.0, gt=0, le=60)
 
 
+class LieDownSpec(_Strict):
+    """Walk to a bench of the scene (a geom named bench_<k>), sit on it, lie along it for `duration_s`."""
+
+    do: Literal["lie_down"]
+    bench: str = Field(pattern=r"^[A-Za-z0-9_]+$", description="a bench geom of the scene")
+    duration_s: Float = Field(ge=0, le=3600, description="lying on the bench")
+    speed_m_s: Float = Field(1.2, gt=0, le=6.0, description="walking to it")
+    sit_s: Float = Field(1.0, gt=0, le=60)
+    lie_s: Float = Field(1.5, gt=0, le=60, description="from sitting to lying")
+
+
+class GetUpSpec(_Strict):
+    """Back on one's feet after a fall or from lying on a bench."""
+
+    do: Literal["get_up"]
+    duration_s: Float = Field(2.0, gt=0, le=60)
+
+
 class PickSpec(_Strict):
     do: Literal["pick"]
     body: str
@@ -219,7 +247,7 @@ class PlaceSpec(_Strict):
 
 
 ActionSpec = Annotated[Union[WalkSpec, StandSpec, TurnSpec, RaiseHandSpec, CoverLensSpec, WaitUntilSpec, LoiterSpec,
-                             FallSpec, PickSpec, PlaceSpec], Field(discriminator="do")]
+                             FallSpec, LieDownSpec, GetUpSpec, PickSpec, PlaceSpec], Field(discriminator="do")]
 
 
 Unit = Annotated[float, Strict(), Field(ge=0.0, le=1.0)]
@@ -261,6 +289,9 @@ class PeopleSpec(_Strict):
     # of one timing: start_s += U(-timing_jitter_s, +timing_jitter_s); speeds *= 1 + U(-speed_jitter, +speed_jitter).
     timing_jitter_s: Float = Field(0.0, ge=0, le=60)
     speed_jitter: Float = Field(0.0, ge=0, lt=0.5)
+    # The truth's loitering (sim/people/activity.py): a person lying on a bench reads stopped, then loitering after
+    # this long. The paper gives no number; the surveillance scenarios set the same one for their classifier.
+    loiter_s: Float = Field(10.0, gt=0, le=3600)
 
 
 class ObjectEntry(_Strict):

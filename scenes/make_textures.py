@@ -729,6 +729,157 @@ def cell_wall(rng: np.random.Generator) -> Image:
     return img
 
 
+# ---------------------------------------------------------------------------------------------- courtyards
+# Outdoor surfaces of paper 002's courtyards, seen from rooftop cameras 6 - 12 m up at 2 - 4 cm per pixel (720 x 480)
+# or 5 - 8 cm (320 x 240): 256 px per tile or bay is finer than any of those views, and keeps the PNGs small.
+
+
+def paving(rng: np.random.Generator) -> Image:
+    """256 px = 4 x 4 concrete slabs (texrepeat 1/2.4 per metre: 0.6 m slabs), grey (tinted by the material):
+    per-slab shade, joints, weathering and a few stains. The courtyards' main ground: even at a distance, so a
+    background model sees a calm surface, with corners at the joints for close views."""
+    n, slab = 256, 64
+    img = np.zeros((n, n), np.float32)
+    for i in range(4):
+        for j in range(4):
+            img[i * slab:(i + 1) * slab, j * slab:(j + 1) * slab] = 178 * rng.uniform(0.9, 1.06)
+    img *= 0.88 + 0.24 * fbm(rng, n, octaves=6, base_cells=8)
+    out = to_u8(img)
+    speckle(out, rng, 500, radius_px=(1, 2), dark=110, light=215)
+    for _ in range(6):  # stains: soft dark blots
+        cx, cy = int(rng.integers(n)), int(rng.integers(n))
+        cv2.ellipse(out, (cx, cy), (int(rng.integers(5, 16)), int(rng.integers(3, 10))), float(rng.uniform(0, 180)),
+                    0, 360, int(rng.integers(120, 150)), -1, cv2.LINE_AA)
+    for k in range(5):
+        cv2.line(out, (0, k * slab), (n, k * slab), 95, 2)
+        cv2.line(out, (k * slab, 0), (k * slab, n), 95, 2)
+    return out
+
+
+def grass(rng: np.random.Generator) -> Image:
+    """256 px lawn (texrepeat 1 per metre): mottled greens with blade strokes and a few bare, yellowed patches."""
+    n = 256
+    base = np.array([45, 125, 70], np.float32)  # BGR mid green
+    img = base * (0.7 + 0.55 * fbm(rng, n, octaves=6, base_cells=6))[..., None]
+    dry = fbm(rng, n, octaves=3, base_cells=3)[..., None] > 0.72  # patches going yellow
+    img = np.where(dry, img * np.array([0.8, 1.0, 1.6], np.float32), img)
+    out = to_u8(img)
+    for _ in range(900):  # blades: short near-vertical strokes, dark and light
+        x, y = int(rng.integers(n)), int(rng.integers(n))
+        g = int(rng.integers(60, 190))
+        cv2.line(out, (x, y), (x + int(rng.integers(-2, 3)), y - int(rng.integers(3, 8))),
+                 (int(g * 0.35), g, int(g * 0.55)), 1, cv2.LINE_AA)
+    return out
+
+
+def brick_paving(rng: np.random.Generator) -> Image:
+    """256 px = 0.8 m of paths paved in basket-weave clay pavers (0.2 x 0.1 m: pairs along x and pairs along y in
+    alternate squares; texrepeat 1.25 per metre), per-paver colour, sand in the joints."""
+    n, u = 256, 32  # px per 0.1 m
+    img = np.zeros((n, n, 3), np.uint8)
+    img[:] = (150, 170, 180)  # sand
+    for i in range(n // (2 * u)):
+        for j in range(n // (2 * u)):
+            x0, y0 = j * 2 * u, i * 2 * u
+            along_x = (i + j) % 2 == 0
+            for k in range(2):
+                if along_x:
+                    p0, p1 = (x0 + 1, y0 + k * u + 1), (x0 + 2 * u - 2, y0 + (k + 1) * u - 2)
+                else:
+                    p0, p1 = (x0 + k * u + 1, y0 + 1), (x0 + (k + 1) * u - 2, y0 + 2 * u - 2)
+                c = np.array([55, 75, 150], np.float32) * rng.uniform(0.75, 1.2) + rng.normal(0, 6, 3)
+                cv2.rectangle(img, p0, p1, tuple(int(v) for v in np.clip(c, 0, 255)), -1)
+    img = to_u8(img * (0.85 + 0.3 * fbm(rng, n, octaves=5, base_cells=8))[..., None])
+    speckle(img, rng, 300, radius_px=(1, 2), dark=40, light=190)
+    return img
+
+
+def setts(rng: np.random.Generator) -> Image:
+    """256 px = 1 m of granite setts (0.1 m cubes in rows), grey (tinted dark by the material): the area of interest,
+    a paving a person tells from the slabs at a glance (smaller units, darker, rougher)."""
+    n, s = 256, 32  # 8 x 8 setts of 0.125 m
+    img = np.full((n, n), 60, np.float32)
+    for r in range(n // s):
+        off = (s // 2) * (r % 2)
+        for x in range(-off, n, s):
+            v = rng.uniform(110, 190)
+            img[r * s + 2:(r + 1) * s - 2, max(0, x + 2):max(0, x + s - 2)] = v
+    img *= 0.8 + 0.4 * fbm(rng, n, octaves=6, base_cells=16, gain=0.7)
+    out = to_u8(img)
+    speckle(out, rng, 900, radius_px=(1, 2), dark=40, light=230)
+    return out
+
+
+def gravel(rng: np.random.Generator) -> Image:
+    """256 px = 1 m of fine gravel: dense pebbles in light and dark greys (tinted beige by the material)."""
+    n = 256
+    out = to_u8(150 + 50 * fbm(rng, n, octaves=5, base_cells=16, gain=0.7))
+    for _ in range(1500):
+        v = int(rng.integers(90, 235))
+        centre = (int(rng.integers(n)), int(rng.integers(n)))
+        axes = (int(rng.integers(1, 4)), int(rng.integers(1, 3)))
+        cv2.ellipse(out, centre, axes, float(rng.uniform(0, 180)), 0, 360, v, -1, cv2.LINE_AA)
+    return out
+
+
+def bark(rng: np.random.Generator) -> Image:
+    """128 px tree bark: vertical furrows over noise, grey (tinted brown)."""
+    n = 128
+    img = 90 + 90 * fbm(rng, n, octaves=5, base_cells=4, aspect=(8, 1))
+    out = to_u8(img)
+    for _ in range(40):
+        x = int(rng.integers(n))
+        cv2.line(out, (x, 0), (x + int(rng.integers(-6, 7)), n), int(rng.integers(30, 70)), int(rng.integers(1, 3)),
+                 cv2.LINE_AA)
+    return out
+
+
+def facade(rng: np.random.Generator, wall_bgr: tuple[int, int, int], brick_courses: bool) -> Image:
+    """256 px over one bay of one storey (5 m wide, 3 m tall: the box face it is stretched onto): two windows with
+    frames, sills and mullions, a storey band, wall plaster or brick courses. Bays repeat along a wing, so the
+    windows' glass differs from bay to bay (reflections of a random sky and curtains)."""
+    n = 256
+    img = np.zeros((n, n, 3), np.float32)
+    img[:] = wall_bgr
+    img *= (0.85 + 0.3 * fbm(rng, n, octaves=5, base_cells=6))[..., None]
+    out = to_u8(img)
+    if brick_courses:  # 3 m over 256 px: a 75 mm course is about 6 px (the face is squeezed 5:3 across)
+        for y in range(0, n, 6):
+            cv2.line(out, (0, y), (n, y), tuple(int(c * 0.7) for c in wall_bgr), 1)
+            off = 12 if (y // 6) % 2 else 0
+            for x in range(off, n, 24):
+                cv2.line(out, (x, y), (x, y + 6), tuple(int(c * 0.7) for c in wall_bgr), 1)
+    cv2.rectangle(out, (0, n - 14), (n, n), tuple(int(c * 0.6) for c in wall_bgr), -1)  # storey band / plinth
+    for k in range(2):
+        x0, x1 = 30 + 128 * k, 98 + 128 * k  # 1.3 m wide windows
+        y0, y1 = 50, 200  # 1.75 m tall, sill 0.9 m above the floor
+        glass = np.array(rand_colour(rng, 70, 160), np.float32)
+        for y in range(y0, y1):
+            out[y, x0:x1] = to_u8(glass * (0.7 + 0.5 * (y - y0) / (y1 - y0)))
+        if rng.random() < 0.6:  # a curtain on one side
+            cx = x0 + int(rng.integers(8, 30))
+            cv2.rectangle(out, (x0, y0), (cx, y1), rand_colour(rng, 120, 240), -1)
+        cv2.rectangle(out, (x0, y0), (x1, y1), (235, 235, 235), 5)
+        cv2.line(out, ((x0 + x1) // 2, y0), ((x0 + x1) // 2, y1), (235, 235, 235), 3)
+        cv2.line(out, (x0, y0 + 45), (x1, y0 + 45), (235, 235, 235), 3)
+        cv2.rectangle(out, (x0 - 6, y1), (x1 + 6, y1 + 7), (200, 205, 210), -1)  # sill
+    speckle(out, rng, 150, radius_px=(1, 2), dark=50, light=220)
+    return out
+
+
+def ground_marker(rng: np.random.Generator) -> Image:
+    """64 px calibration marker for the courtyard ground (paper 002, 3.2.1: features of the ground plane): a 2 x 2
+    black and white checker inside a white quiet zone of 1/8 of the side, so that its centre is an X-corner that
+    cv2.cornerSubPix finds to a fraction of a pixel. The generator is unused: every marker is the same."""
+    del rng
+    n, q = 64, 8
+    out = np.full((n, n), 255, np.uint8)
+    half = n // 2
+    out[q:half, q:half] = 0
+    out[half:n - q, half:n - q] = 0
+    return out
+
+
 # ---------------------------------------------------------------------------------------------- registry
 
 
@@ -769,6 +920,15 @@ TEXTURES: dict[str, Callable[[np.random.Generator], Image]] = {
     "green_box": green_box,
     "foam": foam,
     "cell_wall": cell_wall,
+    "paving": paving,
+    "grass": grass,
+    "brick_paving": brick_paving,
+    "setts": setts,
+    "gravel": gravel,
+    "bark": bark,
+    "facade_plaster": lambda rng: facade(rng, (170, 200, 220), brick_courses=False),
+    "facade_brick": lambda rng: facade(rng, (70, 90, 160), brick_courses=True),
+    "ground_marker": ground_marker,
 }
 
 

@@ -12,7 +12,7 @@ import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from rigbench.algorithms.types import CameraCalibration, Frame, Observation, Pos
 from rigbench.sim import depth as depth_models
 from rigbench.sim.cameras import CameraSpec
 from rigbench.sim.conventions import intrinsics_from_fovy
-from rigbench.sim.ground_truth import GeomClasses, Truth, camera_poses, free_body_poses
+from rigbench.sim.ground_truth import GeomClasses, Truth, camera_poses, free_body_poses, people_truth
 from rigbench.sim.odometry import EncoderParams, OdometryIntegrator, WheelEncoders
 from rigbench.sim.ranges import Laser, LaserParams, SonarParams, SonarRing, UltrasonicParams, UltrasonicRanges
 from rigbench.sim.render import TiledRenderer, ViewRequest
@@ -29,6 +29,9 @@ from rigbench.sim.robot_spec import ROBOT_SPECS
 from rigbench.sim.schedule import Rate
 from rigbench.sim.seeding import rng_for
 from rigbench.sim.world import World
+
+if TYPE_CHECKING:
+    from rigbench.sim.people import People
 
 
 # Sensor models run in this many threads at most (this machine's two cores; more would only contend).
@@ -72,6 +75,9 @@ class SensorConfig:
     segmentation_every: int = 1
     # Render noise-free depth of every camera and keep the clean images, for oracles that need the true image motion.
     truth_depth: bool = False
+    # Each person's truth (position, velocity, activity, box and visible fraction in every segmented camera) with the
+    # frames that are segmented: about 2 ms per person and camera (sim/ground_truth.py people_truth).
+    truth_people: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -211,8 +217,9 @@ class SensorSuite:
         return [name for name, cam in self._cameras.items() if cam.rate.due(step)]
 
     # -- capture ------------------------------------------------------------------------------------------------
-    def capture(self, step: int) -> tuple[Observation, Truth | None]:
-        """Read every sensor due at this physics step. Truth comes with any camera frame or odometry sample."""
+    def capture(self, step: int, people: People | None = None) -> tuple[Observation, Truth | None]:
+        """Read every sensor due at this physics step. Truth comes with any camera frame or odometry sample; with
+        `people` (the scripts being played, updated to this instant) and `truth_people`, each person's truth too."""
         t0 = time.perf_counter()
         world = self.world
         stamp = world.time_s
@@ -256,7 +263,7 @@ class SensorSuite:
                 ranges.update(read(stamp))
                 self.delivered[name] += 1
         obs = Observation(stamp, step, frames, odometry, ranges)
-        truth = self.truth(step, segmentation, true_depth, clean) if (frames or odometry) else None
+        truth = self.truth(step, segmentation, true_depth, clean, people) if (frames or odometry) else None
         self.seconds["sensors_other"] += time.perf_counter() - t0
         return obs, truth
 
@@ -305,9 +312,13 @@ class SensorSuite:
         return depth_models.StereoParams(focal_px=rig.focal_px, baseline_m=rig.baseline_m)
 
     def truth(self, step: int, segmentation: dict[str, np.ndarray], depth_m: dict[str, np.ndarray] | None = None,
-              image_clean: dict[str, np.ndarray] | None = None) -> Truth:
+              image_clean: dict[str, np.ndarray] | None = None, people: People | None = None) -> Truth:
         world = self.world
         has_robot = world.names.base_body is not None
+        persons = {}
+        if people is not None and self.config.truth_people:
+            persons = people_truth(world.model, world.data, people, segmentation,
+                                   {c: world.names.cameras[c] for c in segmentation})
         return self._truth(
             stamp_s=world.time_s, tick=step,
             T_world_base=world.T_world_base() if has_robot else None,
@@ -317,7 +328,7 @@ class SensorSuite:
             segmentation=segmentation,
             T_world_object=free_body_poses(world.model, world.data, world.names.robot),
             depth_m=depth_m or {}, image_clean=image_clean or {},
-            contacts=np.array(world.data.contact.geom[:world.data.ncon], np.int32).reshape(-1, 2))
+            contacts=np.array(world.data.contact.geom[:world.data.ncon], np.int32).reshape(-1, 2), people=persons)
 
     def replayed_truth(self, doc: dict) -> Truth:
         """Truth as a stream cache holds it (scenarios/stream_cache.py: arrays decoded), with the visibility and

@@ -82,11 +82,15 @@ def _attach_camera(root: mjcf.RootElement, robot: mjcf.RootElement | None, spec:
                            fovy=spec.fovy_deg)
         names[spec.name] = spec.name
         return
-    if robot is None:
-        raise WorldBuildError(f"camera {spec.name!r} is mounted on {spec.mount!r} but the world has no robot")
-    site = robot.find("site", spec.mount)
+    # A mount is a site of the robot, or else of the scene (a rooftop bracket, a tripod): the robot's first, so
+    # the robots' mount names keep their meaning in every scene.
+    site = robot.find("site", spec.mount) if robot is not None else None
     if site is None:
-        raise WorldBuildError(f"camera {spec.name!r}: robot {robot.model!r} has no site {spec.mount!r}")
+        site = root.find("site", spec.mount)
+        if site is None:
+            where = f"on robot {robot.model!r} or in the scene" if robot is not None else "in the scene (no robot)"
+            raise WorldBuildError(f"camera {spec.name!r}: no site {spec.mount!r} {where}")
+        prefix = ""
     if spec.ptz:
         head = mjcf.from_path(str(robot_path("ptz_vcc50i")))
         head.model = spec.name

@@ -12,6 +12,9 @@ Decisions:
   turn), which is when the floor camera has seen new floor; between keyframes the same boundary serves DWA.
 - The velocity is the odometry's over its last `velocity_window_s`: what the encoders say, not what was commanded
   (a robot pushing against an obstacle does not move).
+- A prior map (a map file from an earlier run, algorithms/slam/map_file.py) fills the planner's grid where the
+  live map knows nothing yet; what the live map has seen wins, so a moved obstacle is planned around as it is now.
+  DWA reads only the live medium map: it avoids what the cameras see, never a remembered obstacle.
 - Goal events (reached, given up) are queued until the next `observe` hands them out, so that none is lost between
   a control tick and the next observation.
 """
@@ -26,6 +29,7 @@ import numpy as np
 import numpy.typing as npt
 
 from rigbench.algorithms.navigation.navigator import Navigator, NavStep
+from rigbench.algorithms.slam.map_file import LabelMap, overlay
 from rigbench.algorithms.slam.occupancy import OccupancyParams, medium_map, obstacle_boundary
 from rigbench.algorithms.slam.pipeline import NodeOutput
 from rigbench.algorithms.slam.types import UNKNOWN, GridGeometry, LocalMap
@@ -57,10 +61,12 @@ class NavReport:
 
 class NavNode:
     def __init__(self, navigator: Navigator, floor_cameras: tuple[str, ...], params: NavNodeParams = NavNodeParams(),
-                 occupancy: OccupancyParams = OccupancyParams()) -> None:
+                 occupancy: OccupancyParams = OccupancyParams(), prior: LabelMap | None = None) -> None:
         """floor_cameras: the primary floor camera (whose global map the planner reads) first; the medium map for
-        DWA fuses the recent keyframes of all of them (a near camera sees what a far one's blind zone hides)."""
+        DWA fuses the recent keyframes of all of them (a near camera sees what a far one's blind zone hides).
+        prior: a map of the place in the map frame, read where the live map is unknown."""
         self.navigator = navigator
+        self.prior = prior
         self.floor_cameras = tuple(floor_cameras)
         self.params = params
         self.occupancy = occupancy
@@ -95,7 +101,10 @@ class NavNode:
         primary = out.backends[out.primary]
         poses = primary.poses
         global_map = out.maps[self.floor_cameras[0]]
-        self._labels, self._geometry = self._covering(global_map.labels(), global_map.geometry)
+        labels, geometry = global_map.labels(), global_map.geometry
+        if self.prior is not None:
+            labels, geometry = overlay(labels, geometry, self.prior)
+        self._labels, self._geometry = self._covering(labels, geometry)
         self._visited_xy = poses[:, :2].copy()
         if self._pose is None:
             return

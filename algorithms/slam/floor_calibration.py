@@ -40,6 +40,7 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
+from rigbench.algorithms.homography import apply_homography, normalised_condition
 from rigbench.algorithms.slam.types import SlamInputError
 
 
@@ -123,11 +124,11 @@ class FloorHomography:
           in_front: (N,) bool, False where w <= 0 (behind the camera, or beyond the horizon).
         """
         xy = _points(xy_base_m, "xy_base_m")
-        return _apply(self.H_image_floor, xy)
+        return apply_homography(self.H_image_floor, xy)
 
     def back_project(self, uv: npt.ArrayLike) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]:
         """Pixels to floor points: (N, 2) pixel coordinates -> ((N, 2) xy_base_m, (N,) bool below the horizon)."""
-        return _apply(self.H_floor_image, _points(uv, "uv"))
+        return apply_homography(self.H_floor_image, _points(uv, "uv"))
 
 
 def _points(a: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:
@@ -135,15 +136,6 @@ def _points(a: npt.ArrayLike, name: str) -> npt.NDArray[np.float64]:
     if pts.ndim != 2 or pts.shape[1] != 2:
         raise SlamInputError(f"{name} must be (N, 2), got shape {pts.shape}")
     return pts
-
-
-def _apply(H: npt.NDArray[np.float64], pts: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64],
-                                                                              npt.NDArray[np.bool_]]:
-    w = pts @ H[2, :2] + H[2, 2]
-    in_front = w > 0
-    safe_w = np.where(in_front, w, 1.0)
-    out = (pts @ H[:2, :2].T + H[:2, 2]) / safe_w[:, None]
-    return out, in_front
 
 
 def _hsv_of(rgb: tuple[int, int, int]) -> tuple[int, int, int]:
@@ -212,19 +204,12 @@ def _collinear_reason(xy: npt.NDArray[np.float64], names: list[str], tolerance: 
     return None
 
 
-def _normaliser(pts: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """Hartley's similarity: centroid to the origin, mean distance sqrt(2)."""
-    c = pts.mean(axis=0)
-    scale = np.sqrt(2.0) / max(float(np.mean(np.linalg.norm(pts - c, axis=1))), 1e-12)
-    return np.array([[scale, 0.0, -scale * c[0]], [0.0, scale, -scale * c[1]], [0.0, 0.0, 1.0]])
-
-
 def _centroid_bias_px(H: npt.NDArray[np.float64], centres_xy_m: npt.NDArray[np.float64],
                       sizes_m: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """(N, 2) area centroid of each marker's projected square minus the projection of its centre, in pixels."""
     half = 0.5 * sizes_m[:, None, None]
     corners = centres_xy_m[:, None, :] + half * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float64)
-    uv, _ = _apply(H, corners.reshape(-1, 2))
+    uv, _ = apply_homography(H, corners.reshape(-1, 2))
     uv = uv.reshape(-1, 4, 2)
     x, y = uv[..., 0], uv[..., 1]
     x1, y1 = np.roll(x, -1, axis=1), np.roll(y, -1, axis=1)
@@ -232,7 +217,7 @@ def _centroid_bias_px(H: npt.NDArray[np.float64], centres_xy_m: npt.NDArray[np.f
     area = 0.5 * cross.sum(axis=1)
     safe = np.where(np.abs(area) > 1e-12, area, 1.0)
     centroid = np.stack([((x + x1) * cross).sum(axis=1), ((y + y1) * cross).sum(axis=1)], axis=1) / (6 * safe[:, None])
-    centre_uv, _ = _apply(H, centres_xy_m)
+    centre_uv, _ = apply_homography(H, centres_xy_m)
     return np.where(np.abs(area)[:, None] > 1e-12, centroid - centre_uv, 0.0)
 
 
@@ -286,11 +271,11 @@ def calibrate_floor_homography(image: npt.NDArray[np.uint8], markers: Mapping[st
             raise SlamInputError(f"cv2.findHomography failed on the bias-corrected markers {', '.join(used)}")
         H = H if xy[keep][0] @ H[2, :2] + H[2, 2] > 0 else -H
     uv_used = measured_uv - _centroid_bias_px(H, xy[keep], sizes_m)
-    condition = np.linalg.cond(_normaliser(uv_used) @ H @ np.linalg.inv(_normaliser(xy[keep])))
+    condition = normalised_condition(H, xy[keep], uv_used)
     if not np.isfinite(condition) or condition > params.max_condition:
         raise SlamInputError(f"the floor homography is ill-conditioned (normalised condition number "
                              f"{condition:.3g} > {params.max_condition:.3g}): check the marker table")
-    projected, _ = _apply(H, xy[keep])
+    projected, _ = apply_homography(H, xy[keep])
     rmse_px = float(np.sqrt(np.mean(np.sum((projected - uv_used) ** 2, axis=1))))
     return FloorHomography(H_image_floor=H, H_floor_image=np.linalg.inv(H), markers_used=tuple(used),
                            rmse_px=rmse_px, markers_rejected=tuple(n for n, k in zip(names, keep) if not k),

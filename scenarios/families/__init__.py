@@ -13,6 +13,7 @@ from rigbench.scenarios.families.camera_selection.family import FAMILY as CAMERA
 from rigbench.scenarios.families.drive.family import FAMILY as DRIVE
 from rigbench.scenarios.families.recognition.family import FAMILY as RECOGNITION
 from rigbench.scenarios.families.slam.family import FAMILY as SLAM
+from rigbench.scenarios.families.surveillance.family import FAMILY as SURVEILLANCE
 
 
 class UnknownScorerError(FamilyError, KeyError):
@@ -63,7 +64,7 @@ class FamilyRegistry:
         return next(iter(found)) if len(worse) == 1 else None
 
 
-FAMILIES = FamilyRegistry([DRIVE, CAMERA_SELECTION, RECOGNITION, SLAM])
+FAMILIES = FamilyRegistry([DRIVE, CAMERA_SELECTION, RECOGNITION, SLAM, SURVEILLANCE])
 
 __all__ = ["COMMON_METRICS", "DRIVER_METRICS", "FAMILIES", "Family", "FamilyError", "FamilyRegistry", "MetricDef",
            "UnknownScorerError"]

@@ -80,13 +80,17 @@ class TruthRequest:
 
     segmentation: per-camera geom-id images (and from them visibility and static masks).
     true_depth: noise-free depth of every camera, and the noise-free images (oracles of true image motion).
+    people: each person's track, activity, and box and visible fraction in every segmented camera (implies
+      segmentation).
     """
 
     segmentation: bool = False
     true_depth: bool = False
+    people: bool = False
 
     def __or__(self, other: TruthRequest) -> TruthRequest:
-        return TruthRequest(self.segmentation or other.segmentation, self.true_depth or other.true_depth)
+        return TruthRequest(self.segmentation or other.segmentation, self.true_depth or other.true_depth,
+                            self.people or other.people)
 
 
 @dataclass(frozen=True, slots=True)

@@ -97,3 +97,8 @@ runs:
   - scenario: slam/floor_angles
   - scenario: nav/goal_pairs
   - scenario: nav/explore
+  # Paper 002: the courtyard sequences (section 3.3) and the dual camera (section 6, Table 3).
+  - scenario: surveillance/courtyard1
+  - scenario: surveillance/courtyard2
+  - scenario: ptz/walker
+  - scenario: ptz/runner

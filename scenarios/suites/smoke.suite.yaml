@@ -2,7 +2,7 @@
 name: smoke
 description: |
   Every scenario family, short and at small resolution: CI runs it (`rigbench batch smoke`); it must stay under
-  5 minutes on a 2-core machine with 2 workers. A shortened run cannot meet its full-length criteria (8 s of the
+  6 minutes on a 2-core machine with 2 workers. A shortened run cannot meet its full-length criteria (8 s of the
   office loop do not complete it), so an entry that shortens a run also sets criteria that fit its length.
 seeds: [0, 1]
 runs:
@@ -93,3 +93,23 @@ runs:
     set:
       - duration_s=90
       - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: collisions, success: "<= 0"}, {metric: explored_area_m2_far, success: ">= 10"}]'
+  # Paper 002: the first courtyard's two crossings and the fall, 20 s with the sun stepped down at 12 s and back at
+  # 16 s; the second courtyard's walker, runner, loiterer and bench sleeper at 320 x 240 for 20 s; the dual camera
+  # following a walker for 12 s (wide camera at 320 x 240). Both trackers on every run.
+  - scenario: surveillance/courtyard1
+    set:
+      - duration_s=20
+      - "world.lighting=[{light: sun, at_s: 12.0, scale: 0.4}, {light: sun, at_s: 16.0, scale: 1.0}]"
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: ground_error_cm, success: "<= 30", acceptable: "<= 60"}, {metric: mota, success: ">= 0.5", acceptable: ">= 0.2"}]'
+  - scenario: surveillance/courtyard2
+    set:
+      - duration_s=20
+      - cameras[0].width_px=320
+      - cameras[0].height_px=240
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: ground_error_cm, success: "<= 30", acceptable: "<= 60"}, {metric: mota, success: ">= 0.5", acceptable: ">= 0.2"}]'
+  - scenario: ptz/walker
+    set:
+      - duration_s=12
+      - cameras[0].width_px=320
+      - cameras[0].height_px=240
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: time_on_target, success: ">= 0.9", acceptable: ">= 0.7"}, {metric: centring_error_y_px_mean, success: "<= 8.77", acceptable: "<= 17.54"}]'

@@ -151,6 +151,20 @@ class Figure:
         foot = fx * s + fz * c - (hx * abs(s) + hz * abs(c))
         return min(capsule, foot)
 
+    def hip_above_floor_m(self, leg_pitch_rad: tuple[float, float]) -> float:
+        """Height of the hip joints above the lower foot's sole: the trunk drops so that the lower leg just touches the
+        floor (pose_parts)."""
+        return -min(self.leg_lowest_z_m(leg_pitch_rad[0]), self.leg_lowest_z_m(leg_pitch_rad[1]))
+
+    def seat_clearance_m(self, tilt_rad: float) -> float:
+        """How far the trunk reaches below the hip joints when tipped backwards by `tilt_rad` (0 upright, pi/2 lying
+        on the back): the lower back corner of the pelvis or of the torso box (trunk_geoms). A person sitting or
+        lying on a seat has their hips this far above it."""
+        s = self.scale
+        st, ct = math.sin(tilt_rad), math.cos(tilt_rad)
+        # Pelvis: x in [-0.10, 0.10], z in [-0.04, 0.16]; torso: x in [-0.11, 0.11], z in [0.13, 0.53] (times scale).
+        return s * max(0.10 * st + 0.04 * ct, 0.11 * st - 0.13 * ct)
+
     def fall_lift_m(self, fall_rad: float) -> float:
         """How far the person frame rises so that nothing goes below the floor when tipped backwards by `fall_rad`."""
         if fall_rad <= 0.0:
@@ -202,17 +216,19 @@ def reach_lean_rad(fig: Figure, hip_z_m: float, target_p: Q.Vec, *, lean_range_r
 
 def pose_parts(fig: Figure, x_m: float, y_m: float, yaw_rad: float, *, leg_pitch_rad: tuple[float, float] = (0.0, 0.0),
                arm_pitch_rad: tuple[float, float] = (0.0, 0.0), arm_abduct_rad: tuple[float, float] = (0.0, 0.0),
-               fall_rad: float = 0.0, lean_rad: float = 0.0) -> list[tuple[Q.Vec, Q.Quat]]:
+               fall_rad: float = 0.0, lean_rad: float = 0.0,
+               origin_z_m: float | None = None) -> list[tuple[Q.Vec, Q.Quat]]:
     """World (position, quat_wxyz) of every part, in PARTS order, for joint angles given as (left, right).
 
     Pitch is forward swing about the hip / shoulder; abduction lifts an arm out to the side (pi = straight up);
     lean bends the trunk (with the arms) forward about the hip joints. The trunk drops so that the lower foot just
     touches the floor: with both legs at +-theta that is the compass gait's hip bob, so feet neither float nor sink
-    while walking.
+    while walking. The person frame's origin is at (x_m, y_m, origin_z_m); by default origin_z_m is the fall's lift
+    (nothing below the floor), a bench's seat raises it.
     """
-    hip_z = -min(fig.leg_lowest_z_m(leg_pitch_rad[0]), fig.leg_lowest_z_m(leg_pitch_rad[1]))
+    hip_z = fig.hip_above_floor_m(leg_pitch_rad)
     q_world_p = Q.mul(Q.about_z(yaw_rad), Q.about_y(-fall_rad)) if fall_rad else Q.about_z(yaw_rad)
-    origin = (x_m, y_m, fig.fall_lift_m(fall_rad))
+    origin = (x_m, y_m, fig.fall_lift_m(fall_rad) if origin_z_m is None else origin_z_m)
 
     def to_world(p: Q.Vec, q: Q.Quat) -> tuple[Q.Vec, Q.Quat]:
         r = Q.rotate(q_world_p, p)

@@ -6,7 +6,20 @@ their part poses are written to `data.mocap_pos/mocap_quat` and any carried body
 
 Camera poses for Walk(to_camera), Turn(face_camera) and CoverLens are read from `data.cam_xpos/cam_xmat` as the
 previous step left them; this module never calls mj_forward. A palm held in front of a moving camera therefore
-lags it by one physics step (2 mm at 1 m/s with the 2 ms default step).
+lags it by one physics step (2 mm at 1 m/s with the 2 ms default step). Benches (LieDown) are static geoms, read
+once from the model.
+
+A person is upright, or down: lying on the floor after a Fall, or on a bench after a LieDown, until a GetUp. The
+state's `activity` is the truth label of sim/people/activity.py, `action` the finer free-text one.
+
+Decisions:
+- Sitting has no knees to bend (the figure's legs are straight): the legs swing forward until the lower foot just
+  touches the floor with the pelvis on the seat, the hands come to rest on the thighs; a thigh's far side dips into
+  the seat's front edge, unseen inside it.
+- Lying down on a bench moves the hip point from the seat's front to the bench's middle while the body tips back,
+  turns along the bench and lifts its legs, all on one smoothstep, so the pelvis slides along the seat top.
+- The state's velocity is that of the hip point's floor projection over the last update (the runner updates every
+  physics step): for a walker the walking velocity, for a faller or someone lying down the body's own motion.
 """
 
 from __future__ import annotations
@@ -19,12 +32,14 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 
+from rigbench.algorithms.types import Activity
 from rigbench.sim.conventions import wrap_angle
 from rigbench.sim.people import quat as Q
-from rigbench.sim.people.figure import (HAND, PARTS, RIGHT_ARM, Figure, body_name, person_of_body, pose_parts,
-                               reach_lean_rad)
-from rigbench.sim.people.script import (CoverLens, Fall, Loiter, PeopleError, PersonConfig, Pick, Place, RaiseHand, Stand,
-                               Turn, WaitUntil, Walk)
+from rigbench.sim.people.activity import Down, LiePhase, true_activity
+from rigbench.sim.people.figure import (BODY, HAND, PARTS, REFERENCE_HEIGHT_M, RIGHT_ARM, Figure, body_name,
+                                        person_of_body, pose_parts, reach_lean_rad)
+from rigbench.sim.people.script import (CoverLens, Fall, GetUp, LieDown, Loiter, PeopleError, PersonConfig, Pick, Place,
+                                        RaiseHand, Stand, Turn, WaitUntil, Walk)
 
 RUN_SPEED_M_S = 2.0  # from this speed a Walk is a run: longer steps, larger arm swing
 WALK_STEP_M = 0.70  # step length (one foot ahead of the other) at WALK_REF_SPEED_M_S, for a 1.75 m person
@@ -38,6 +53,19 @@ RAISE_ABDUCT_RAD = math.radians(170.0)
 CARRY_PITCH_RAD = math.radians(45.0)
 COVER_LEAN_RANGE_RAD = (math.radians(-20.0), math.radians(80.0))  # trunk bend to reach a lens: back .. forward
 EPS_S = 1e-9
+# Benches (LieDown). The hips sit 0.10 m behind the seat's front edge (the pelvis, 0.20 m deep, just on it) and the
+# person stands 0.20 m in front of that edge before sitting (the torso, 0.22 m deep, clear of it).
+SEAT_HIP_INSET_M = 0.10
+SEAT_STAND_OFF_M = 0.20
+SIT_ARM_PITCH_RAD = math.radians(35.0)  # seated, the straight arms reach forward so the hands rest on the thighs
+BENCH_TURN_RATE_RAD_S = math.radians(90.0)  # turning one's back to the bench: Turn's default rate
+# A bench's seat must leave the legs room to reach the floor (legs at most this far forward from vertical) and be
+# below the hips of a person standing.
+MAX_SIT_LEG_PITCH_RAD = math.radians(85.0)
+# Loitering time on a bench (activity.py): paper 002 gives none ("an extended period", section 3.3.1.2 sequence 6;
+# its other loiterer, sequence 3 of the first courtyard, stays 22.3 s). Chosen: 10 s, so that a person who stays
+# as long as the paper's loiterer is labelled loitering for most of it. Scenarios set their own.
+LOITER_S = 10.0
 
 # Palm axes in the camera frame while covering: palm width along image up, its normal along the optical axis,
 # its length along image right (the wider image direction). Row-major rotation camera <- palm.
@@ -49,13 +77,41 @@ class PersonState:
     """Ground truth about one person at the last update."""
 
     name: str
-    xy_m: tuple[float, float]
+    xy_m: tuple[float, float]  # the person frame's origin: below the hips standing, at the feet once fallen
     yaw_rad: float
-    activity: str  # walking, running, standing, turning, raising_hand, covering_lens, loitering, falling, fallen,
-    #                picking, placing
+    action: str  # walking, running, standing, turning, raising_hand, covering_lens, loitering, falling, fallen,
+    #              picking, placing, sitting_down, lying_down, lying, getting_up
+    activity: Activity  # the truth label (sim/people/activity.py)
     action_index: int  # -1 before the script starts, len(actions) once it is done
-    speed_m_s: float
+    speed_m_s: float  # the scripted walking speed while walking, else 0
     carrying: str | None  # the free body in the right hand, if any
+    hip_xy_m: tuple[float, float]  # the floor point below the hip joints' centre: where the person is, any posture
+    velocity_xy_m_s: tuple[float, float]  # of hip_xy_m over the last update
+
+
+@dataclass(frozen=True, slots=True)
+class _BenchRef:
+    """A bench's seat as LieDown uses it: a box geom's top face, along its longer horizontal side."""
+
+    name: str
+    centre_xy: tuple[float, float]
+    axis_xy: tuple[float, float]  # unit vector along the seat's length: its local +x, or +y if that side is longer
+    half_length_m: float
+    half_depth_m: float
+    top_z_m: float
+
+
+@dataclass(frozen=True, slots=True)
+class _BenchPlan:
+    """Where one LieDown puts the person, fixed when it starts (the side of the bench nearer to them)."""
+
+    stand_xy: tuple[float, float]  # stands here, back to the bench, before sitting
+    yaw_sit_rad: float
+    hip_sit_xy: tuple[float, float]
+    sit_leg_rad: float  # both legs' forward pitch when seated
+    hip_lie_xy: tuple[float, float]
+    yaw_lie_rad: float  # lying on the back: the person's +x points at the feet
+    top_z_m: float
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,6 +135,47 @@ def _ramp(value: float, target: float, dt_s: float, ramp_s: float) -> float:
     return min(target, value + step) if target > value else max(target, value - step)
 
 
+def _smooth(u: float) -> float:
+    """Smoothstep: 0 and 1 with zero slope at both ends, so a posture change starts and ends at rest."""
+    u = min(1.0, max(0.0, u))
+    return u * u * (3.0 - 2.0 * u)
+
+
+def _lerp(a: tuple[float, float], b: tuple[float, float], u: float) -> tuple[float, float]:
+    return (a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]))
+
+
+def _sit_leg_rad(fig: Figure, hip_z_m: float) -> float:
+    """The forward pitch of both legs that puts the hip joints `hip_z_m` above the floor with a foot on it
+    (bisection: the hips drop monotonically as the straight legs swing forward)."""
+    lo, hi = 0.0, MAX_SIT_LEG_PITCH_RAD
+    for _ in range(40):  # to 1e-12 rad
+        mid = 0.5 * (lo + hi)
+        if fig.hip_above_floor_m((mid, mid)) > hip_z_m:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _bench_plan(fig: Figure, bench: _BenchRef, x_m: float, y_m: float) -> _BenchPlan:
+    ax, ay = bench.axis_xy
+    cx, cy = bench.centre_xy
+    nx, ny = -ay, ax  # across the seat
+    if (x_m - cx) * nx + (y_m - cy) * ny < 0.0:  # the side the person comes from
+        nx, ny = -nx, -ny
+    inset = max(0.0, bench.half_depth_m - SEAT_HIP_INSET_M * fig.scale)
+    out = bench.half_depth_m + SEAT_STAND_OFF_M * fig.scale
+    # Lying on the back the body runs from the soles to the head's top, height_m further: centred on the seat, the
+    # hips are (hip height - height / 2) from its middle, towards the head.
+    hip_from_mid = fig.hip_above_floor_m((0.0, 0.0)) - 0.5 * fig.scale * REFERENCE_HEIGHT_M
+    return _BenchPlan(stand_xy=(cx + out * nx, cy + out * ny), yaw_sit_rad=math.atan2(ny, nx),
+                      hip_sit_xy=(cx + inset * nx, cy + inset * ny),
+                      sit_leg_rad=_sit_leg_rad(fig, bench.top_z_m + fig.seat_clearance_m(0.0)),
+                      hip_lie_xy=(cx - hip_from_mid * ax, cy - hip_from_mid * ay), yaw_lie_rad=math.atan2(ay, ax),
+                      top_z_m=bench.top_z_m)
+
+
 def _gait(speed_m_s: float, fig: Figure) -> tuple[float, float, float]:
     """(step length m, leg swing amplitude rad, arm/leg swing ratio) for a speed. Slow walkers take shorter steps."""
     if speed_m_s >= RUN_SPEED_M_S:
@@ -94,20 +191,30 @@ class _Actor:
     """One person's script player and pose."""
 
     def __init__(self, config: PersonConfig, rng: np.random.Generator, mocap_ids: Sequence[int],
-                 cameras: dict[str, int], bodies: dict[str, _BodyRef]) -> None:
+                 cameras: dict[str, int], bodies: dict[str, _BodyRef], benches: dict[str, _BenchRef],
+                 loiter_s: float) -> None:
         self.config = config
         self.fig = Figure.for_height(config.height_m)
         self.rng = rng
         self.mocap_ids = tuple(mocap_ids)
         self.cameras = cameras
         self.bodies = bodies
+        self.benches = benches
+        self.loiter_s = loiter_s
         self.x, self.y = float(config.start_xy_m[0]), float(config.start_xy_m[1])
         self.yaw = math.radians(config.start_yaw_deg)
         self.phase = 0.0
         self.step_m, self.swing_rad, self.arm_ratio = _gait(WALK_REF_SPEED_M_S, self.fig)
         self.gait = self.raise_l = self.raise_r = self.carry_arm = 0.0
         self.fall = 0.0  # 0 standing .. 1 lying
-        self.fallen = False
+        self.down: Down | None = None  # lying after a Fall ("fallen") or a LieDown ("bench"), until GetUp ends
+        self.plan: _BenchPlan | None = None  # the bench of the current or last LieDown
+        self.lie_phase: LiePhase | None = None
+        self.sit = self.lie = 0.0  # 0 .. 1 through sitting down and lying down on the bench
+        self.bench_since_s = 0.0  # when the person sat down on it
+        self.phase_end_s = 0.0  # end of the current timed part of a LieDown or GetUp
+        self.hip_xy = (self.x, self.y)
+        self.velocity = (0.0, 0.0)
         self.speed = 0.0
         self.index = -1
         self.action_t0 = 0.0
@@ -184,6 +291,14 @@ class _Actor:
             self.pause_until = None
             self.step_m, self.swing_rad, self.arm_ratio = _gait(a.speed_m_s, self.fig)
             self._next_waypoint(a)
+        elif isinstance(a, LieDown):
+            self.plan = _bench_plan(self.fig, self.benches[a.bench], self.x, self.y)
+            self.target = self.plan.stand_xy
+            self.lie_phase = "approach"
+            self.step_m, self.swing_rad, self.arm_ratio = _gait(a.speed_m_s, self.fig)
+        elif isinstance(a, GetUp):
+            self.end_s = t + a.duration_s
+            self.phase_end_s = t + (0.5 * a.duration_s if self.down == "bench" else a.duration_s)
 
     def _run(self, t: float, t1: float, data: mujoco.MjData) -> tuple[float, bool]:
         """Plays the current action from t towards t1; returns the time reached and whether the action is over."""
@@ -200,6 +315,10 @@ class _Actor:
             return t_end, t + abs(delta) / rate <= t1 + EPS_S
         if isinstance(a, Loiter):
             return self._loiter(a, t, t1)
+        if isinstance(a, LieDown):
+            return self._lie_down(a, t, t1)
+        if isinstance(a, GetUp):
+            return self._get_up(a, t, t1)
         t_end = min(t1, self.end_s)
         dt = t_end - t
         if isinstance(a, RaiseHand):
@@ -217,8 +336,102 @@ class _Actor:
             if isinstance(a, Place):
                 self._put_down(a, data)
             elif isinstance(a, Fall):
-                self.fall, self.fallen = 1.0, True
+                self.fall, self.down = 1.0, "fallen"
         return t_end, done
+
+    def _lie_down(self, a: LieDown, t: float, t1: float) -> tuple[float, bool]:
+        """Walk to the bench, turn one's back to it, sit down, lie down, stay: each part hands on what is left of
+        the tick to the next."""
+        plan, done = self.plan, False
+        while t < t1 - EPS_S or self.lie_phase == "turn":
+            if self.lie_phase == "approach":
+                t, arrived = self._walk_towards(plan.stand_xy, a.speed_m_s, t, t1)
+                if not arrived:
+                    break
+                self.lie_phase = "turn"
+            elif self.lie_phase == "turn":
+                delta = wrap_angle(plan.yaw_sit_rad - self.yaw)
+                t_end = min(t1, t + abs(delta) / BENCH_TURN_RATE_RAD_S)
+                self.yaw = wrap_angle(self.yaw + math.copysign(min(abs(delta), BENCH_TURN_RATE_RAD_S * (t_end - t)),
+                                                               delta))
+                self._ramps(t_end - t, gait=0.0)
+                if t + abs(delta) / BENCH_TURN_RATE_RAD_S > t1 + EPS_S:
+                    t = t_end
+                    break
+                t, self.yaw = t_end, plan.yaw_sit_rad
+                self.lie_phase, self.bench_since_s, self.phase_end_s = "sit", t, t + a.sit_s
+            else:
+                t_end = min(t1, self.phase_end_s)
+                self._ramps(t_end - t, gait=0.0)
+                into = t_end - (self.phase_end_s - {"sit": a.sit_s, "lie": a.lie_s, "hold": a.duration_s}[
+                    self.lie_phase])
+                if self.lie_phase == "sit":
+                    self.sit = into / a.sit_s
+                elif self.lie_phase == "lie":
+                    self.sit, self.lie = 1.0, into / a.lie_s
+                t = t_end
+                if t < self.phase_end_s - EPS_S:
+                    break
+                if self.lie_phase == "sit":
+                    self.sit, self.lie_phase, self.phase_end_s = 1.0, "lie", t + a.lie_s
+                elif self.lie_phase == "lie":
+                    self.lie, self.lie_phase, self.phase_end_s = 1.0, "hold", t + a.duration_s
+                    self.down = "bench"
+                else:
+                    self.lie_phase, done = None, True
+                    break
+        self._place_on_bench()
+        return t, done
+
+    def _get_up(self, a: GetUp, t: float, t1: float) -> tuple[float, bool]:
+        """From the floor: the fall backwards. From a bench: lying down, then sitting down, backwards."""
+        t_end = min(t1, self.end_s)
+        self._ramps(t_end - t, gait=0.0)
+        if self.down == "fallen":
+            self.fall = 1.0 - _smooth((t_end - self.action_t0) / a.duration_s)
+        else:
+            half = 0.5 * a.duration_s
+            self.lie = 1.0 - min(1.0, (t_end - self.action_t0) / half)
+            self.sit = 1.0 - min(1.0, max(0.0, (t_end - self.action_t0 - half) / half))
+            self._place_on_bench()
+        done = self.end_s <= t1 + EPS_S
+        if done:
+            self.fall = self.sit = self.lie = 0.0
+            if self.down == "bench":
+                self.x, self.y = self.plan.stand_xy
+                self.yaw = self.plan.yaw_sit_rad
+            self.down = None
+        return t_end, done
+
+    def _place_on_bench(self) -> None:
+        """The person frame's origin and heading follow the posture on the bench (state xy_m and yaw_rad)."""
+        if self.plan is not None and (self.sit > 0.0 or self.lie > 0.0):
+            x, y, _, yaw, _, _ = self._bench_pose((0.0, 0.0))
+            self.x, self.y, self.yaw = x, y, yaw
+
+    def _bench_pose(self, swing_rad: tuple[float, float]) -> tuple[float, float, float | None, float, float, float]:
+        """(x, y, origin z or None, yaw, fall angle, legs' extra forward pitch) of the person frame on the bench, for
+        the sit and lie blends; `swing_rad` is what is left of the walking swing (the hips rest on the seat whatever
+        the legs do).
+
+        Sitting: the origin (below the hips) slides from the standing point to below the seat's hip point while the
+        legs swing forward. Lying: the hip point moves along the seat top (at the trunk's clearance) to the bench's
+        middle while the body tips back, turns along the bench and the legs come up in line with it; the origin is
+        where the hips' offset, so rotated, puts it."""
+        plan = self.plan
+        s_sit, s_lie = _smooth(self.sit), _smooth(self.lie)
+        if s_lie <= 0.0:
+            x, y = _lerp(plan.stand_xy, plan.hip_sit_xy, s_sit)
+            return x, y, None, plan.yaw_sit_rad, 0.0, plan.sit_leg_rad * s_sit
+        tilt = 0.5 * math.pi * s_lie
+        legs = plan.sit_leg_rad * (1.0 - s_lie)
+        yaw = plan.yaw_sit_rad + s_lie * wrap_angle(plan.yaw_lie_rad - plan.yaw_sit_rad)
+        hx, hy = _lerp(plan.hip_sit_xy, plan.hip_lie_xy, s_lie)
+        hz = plan.top_z_m + self.fig.seat_clearance_m(tilt)
+        h = self.fig.hip_above_floor_m((legs + swing_rad[0], legs + swing_rad[1]))
+        # The hips are h above the origin along the person's tipped z axis: R_z(yaw) R_y(-tilt) (0, 0, h).
+        return (hx + h * math.sin(tilt) * math.cos(yaw), hy + h * math.sin(tilt) * math.sin(yaw),
+                hz - h * math.cos(tilt), yaw, tilt, legs)
 
     def _walk_towards(self, target: tuple[float, float], speed: float, t: float, t1: float) -> tuple[float, bool]:
         dx, dy = target[0] - self.x, target[1] - self.y
@@ -309,11 +522,20 @@ class _Actor:
         arm_r = (arm_r * (1.0 - self.raise_r)) * (1.0 - self.carry_arm) + CARRY_PITCH_RAD * self.carry_arm
         a = self.action
         cover = self._cover_target(a, data, leg) if isinstance(a, CoverLens) else None
-        poses = pose_parts(self.fig, self.x, self.y, self.yaw, leg_pitch_rad=(leg, -leg), arm_pitch_rad=(arm_l, arm_r),
+        x, y, yaw, origin_z = self.x, self.y, self.yaw, None
+        fall_rad, legs = 0.5 * math.pi * self.fall, (leg, -leg)
+        if self.plan is not None and (self.sit > 0.0 or self.lie > 0.0):
+            x, y, origin_z, yaw, fall_rad, sit_leg = self._bench_pose(legs)
+            legs = (leg + sit_leg, -leg + sit_leg)
+            # The hands come forward onto the thighs as the person sits, and back along the body as they lie.
+            hands = SIT_ARM_PITCH_RAD * _smooth(self.sit) * (1.0 - _smooth(self.lie))
+            arm_l, arm_r = arm_l + hands, arm_r + hands
+        poses = pose_parts(self.fig, x, y, yaw, leg_pitch_rad=legs, arm_pitch_rad=(arm_l, arm_r),
                            arm_abduct_rad=(RAISE_ABDUCT_RAD * self.raise_l, RAISE_ABDUCT_RAD * self.raise_r),
-                           fall_rad=0.5 * math.pi * self.fall, lean_rad=cover[3] if cover else 0.0)
+                           fall_rad=fall_rad, lean_rad=cover[3] if cover else 0.0, origin_z_m=origin_z)
         if cover is not None:
             self._cover(cover, poses)
+        self.hip_xy = (poses[BODY][0][0], poses[BODY][0][1])
         for mid, (pos, quat) in zip(self.mocap_ids, poses):
             data.mocap_pos[mid] = pos
             data.mocap_quat[mid] = quat
@@ -361,7 +583,7 @@ class _Actor:
             target = tuple(target[i] + xmat[3 * i] * ex + xmat[3 * i + 1] * ey for i in range(3))
         q_target = Q.mul(Q.from_matrix(xmat), _Q_CAMERA_PALM)
         rel = Q.rotate(Q.about_z(-self.yaw), (target[0] - self.x, target[1] - self.y, target[2]))
-        hip_z = -min(self.fig.leg_lowest_z_m(leg_rad), self.fig.leg_lowest_z_m(-leg_rad))
+        hip_z = self.fig.hip_above_floor_m((leg_rad, -leg_rad))
         lean = reach_lean_rad(self.fig, hip_z, rel, lean_range_rad=COVER_LEAN_RANGE_RAD)
         return blend, target, q_target, blend * lean
 
@@ -380,18 +602,49 @@ class _Actor:
     def state(self) -> PersonState:
         a = self.action
         n = len(self.config.actions)
-        if self.index < 0:
-            activity = "standing"
-        elif self.index >= n:
-            activity = "fallen" if self.fallen else "standing"
-        elif isinstance(a, Walk):
-            activity = "running" if a.speed_m_s >= RUN_SPEED_M_S else "walking"
+        lying = {"fallen": "fallen", "bench": "lying", None: "standing"}[self.down]
+        if self.index < 0 or self.index >= n or isinstance(a, (Stand, WaitUntil)):
+            action = lying
+        elif isinstance(a, Walk) or (isinstance(a, LieDown) and self.lie_phase == "approach"):
+            action = "running" if a.speed_m_s >= RUN_SPEED_M_S else "walking"
+        elif isinstance(a, LieDown):
+            action = {"turn": "turning", "sit": "sitting_down", "lie": "lying_down", "hold": "lying"}[self.lie_phase]
         else:
-            activity = {Turn: "turning", Stand: "standing", WaitUntil: "standing", RaiseHand: "raising_hand",
-                        CoverLens: "covering_lens", Loiter: "loitering", Fall: "falling", Pick: "picking",
-                        Place: "placing"}[type(a)]
-        return PersonState(self.config.name, (self.x, self.y), self.yaw, activity, self.index, self.speed,
-                           self.carried.body.name if self.carried is not None else None)
+            action = {Turn: "turning", RaiseHand: "raising_hand", CoverLens: "covering_lens", Loiter: "loitering",
+                      Fall: "falling", GetUp: "getting_up", Pick: "picking", Place: "placing"}[type(a)]
+        activity = true_activity(a, down=self.down, lie_phase=self.lie_phase if isinstance(a, LieDown) else None,
+                                 fall_fraction=self.fall, bench_s=self.t - self.bench_since_s, loiter_s=self.loiter_s,
+                                 action_s=self.t - self.action_t0)
+        return PersonState(self.config.name, (self.x, self.y), self.yaw, action, activity, self.index, self.speed,
+                           self.carried.body.name if self.carried is not None else None, self.hip_xy, self.velocity)
+
+
+def _bench(model: mujoco.MjModel, name: str, fig: Figure, where: str) -> _BenchRef:
+    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
+    if gid < 0:
+        seats = sorted(model.geom(g).name for g in range(model.ngeom)
+                       if model.geom(g).name.startswith("bench") and "_leg" not in model.geom(g).name)
+        raise PeopleError(f"{where}: no geom {name!r} in the model; benches (their seat geoms): {seats}")
+    if model.geom_type[gid] != mujoco.mjtGeom.mjGEOM_BOX or model.body_weldid[model.geom_bodyid[gid]] != 0:
+        raise PeopleError(f"{where}: geom {name!r} is not a static box, so it is not a bench seat")
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    R = data.geom_xmat[gid].reshape(3, 3)
+    if abs(R[2, 2]) < 0.99:
+        tilt_deg = float(np.degrees(np.arccos(abs(R[2, 2]))))
+        raise PeopleError(f"{where}: the seat {name!r} is tilted (its z axis is {tilt_deg:.0f} deg from vertical); a "
+                          "bench seat must be level")
+    hx, hy, hz = (float(v) for v in model.geom_size[gid])
+    along, half_length, half_depth = (R[:2, 0], hx, hy) if hx >= hy else (R[:2, 1], hy, hx)
+    along = along / np.linalg.norm(along)
+    top = float(data.geom_xpos[gid, 2]) + hz
+    if top + fig.seat_clearance_m(0.0) >= fig.hip_above_floor_m((0.0, 0.0)) - 1e-3:
+        raise PeopleError(f"{where}: the seat {name!r} is {top:.2f} m high, too high to sit on for a person "
+                          f"{fig.scale * REFERENCE_HEIGHT_M:.2f} m tall")
+    if fig.hip_above_floor_m((MAX_SIT_LEG_PITCH_RAD,) * 2) > top + fig.seat_clearance_m(0.0):
+        raise PeopleError(f"{where}: the seat {name!r} is {top:.2f} m high, too low to sit on with straight legs")
+    return _BenchRef(name, (float(data.geom_xpos[gid, 0]), float(data.geom_xpos[gid, 1])),
+                     (float(along[0]), float(along[1])), half_length, half_depth, top)
 
 
 def _free_body(model: mujoco.MjModel, name: str, where: str) -> _BodyRef:
@@ -412,7 +665,10 @@ class People:
     """Every person of a world, in config order (their id in `person_ids` and `names`)."""
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, configs: Sequence[PersonConfig],
-                 rng: np.random.Generator) -> None:
+                 rng: np.random.Generator, *, loiter_s: float = LOITER_S) -> None:
+        """`loiter_s`: how long on a bench before a person counts as loitering (sim/people/activity.py)."""
+        if not math.isfinite(loiter_s) or loiter_s < 0:
+            raise PeopleError(f"loiter_s must be a finite number >= 0 seconds, got {loiter_s!r}")
         configs = tuple(configs)
         self.names = tuple(c.name for c in configs)
         if len(set(self.names)) != len(self.names):
@@ -433,6 +689,7 @@ class People:
                 mocap_ids.append(int(model.body_mocapid[bid]))
             cameras: dict[str, int] = {}
             bodies: dict[str, _BodyRef] = {}
+            benches: dict[str, _BenchRef] = {}
             for i, a in enumerate(config.actions):
                 where = f"person {config.name!r}, action {i} ({type(a).__name__})"
                 camera = getattr(a, "to_camera", None) or getattr(a, "face_camera", None) or getattr(a, "camera", None)
@@ -449,7 +706,9 @@ class People:
                                       "attach_people(configs)")
                 if isinstance(a, Pick):
                     bodies[a.body] = _free_body(model, a.body, where)
-            self._actors.append(_Actor(config, stream, mocap_ids, cameras, bodies))
+                if isinstance(a, LieDown):
+                    benches[a.bench] = _bench(model, a.bench, Figure.for_height(config.height_m), where)
+            self._actors.append(_Actor(config, stream, mocap_ids, cameras, bodies, benches, float(loiter_s)))
         self._by_name = {a.config.name: a for a in self._actors}
         self._t = float(data.time)
         for actor in self._actors:
@@ -462,9 +721,13 @@ class People:
         if t_s < self._t - EPS_S:
             raise PeopleError(f"time went backwards: update({t_s}) after update({self._t})")
         t_s = max(t_s, self._t)
+        dt = t_s - self._t
         for actor in self._actors:
+            before = actor.hip_xy
             actor.advance(self._t, t_s, self._data)
             actor.write(self._data)
+            if dt > EPS_S:
+                actor.velocity = ((actor.hip_xy[0] - before[0]) / dt, (actor.hip_xy[1] - before[1]) / dt)
         self._t = t_s
 
     def _actor(self, name: str) -> _Actor:

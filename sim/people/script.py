@@ -40,7 +40,9 @@ def _xy(value: object, what: str) -> None:
 class Walk:
     """Walk in a straight line to `to_xy_m`, or up to a camera: to the floor point `distance_m` in front of the lens
     along its optical axis projected on the floor (evaluated when the action starts). From RUN_SPEED_M_S it is a run.
-    Arriving ends the action; the person keeps the heading they walked with."""
+    Arriving ends the action; the person keeps the heading they walked with. A cyclist (paper 002, section 3.3.1.1,
+    sequence 3) is a Walk at cycling speed, about 5 m/s: the figure keeps its running gait (there is no bicycle),
+    which is all a low-resolution tracker measures anyway (position and speed)."""
 
     to_xy_m: tuple[float, float] | None = None
     speed_m_s: float = 1.2
@@ -152,12 +154,53 @@ class Loiter:
 
 @dataclass(frozen=True, slots=True)
 class Fall:
-    """Fall over backwards (pivoting on the feet) within `duration_s` and stay lying on the floor. Must be last."""
+    """Fall over backwards (pivoting on the feet) within `duration_s` and stay lying on the floor until GetUp (a
+    Stand in between is time spent lying there)."""
 
     duration_s: float = 1.0
 
     def __post_init__(self) -> None:
         _positive(self.duration_s, "Fall.duration_s")
+
+
+@dataclass(frozen=True, slots=True)
+class LieDown:
+    """Walk to a bench, sit down on it and lie down along it, then stay lying for `duration_s`; the person stays on
+    the bench after the action (a Stand is more time there) until GetUp.
+
+    `bench` is the scene's seat: a box geom (its long side is the bench's length, its top the seat). The person walks
+    at `speed_m_s` to a point in front of the bench's middle on the side nearer to them, turns their back to it, sits
+    down over `sit_s` (the straight legs swing forward until the pelvis rests on the seat) and lies down on their back
+    over `lie_s` (turning along the bench, the body centred on it, the feet towards the end the seat's local +x
+    points to, or its local +y if that is its long side)."""
+
+    bench: str
+    duration_s: float
+    speed_m_s: float = 1.2  # Walk's default: an ordinary walking pace
+    # Chosen (paper 002 is silent): a deliberate sitting down takes about a second; lying down, which turns the body
+    # and lifts the legs, a little longer.
+    sit_s: float = 1.0
+    lie_s: float = 1.5
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.bench, str) or not self.bench:
+            raise PeopleError(f"LieDown.bench must be the name of the scene's bench seat geom, got {self.bench!r}")
+        _nonnegative(self.duration_s, "LieDown.duration_s")
+        _positive(self.speed_m_s, "LieDown.speed_m_s")
+        _positive(self.sit_s, "LieDown.sit_s")
+        _positive(self.lie_s, "LieDown.lie_s")
+
+
+@dataclass(frozen=True, slots=True)
+class GetUp:
+    """Back to standing over `duration_s`, after a Fall or a LieDown. A fallen person rises about their feet (the fall
+    played backwards); on a bench the lying down and the sitting down play backwards, half the time each, and the
+    person ends standing in front of the bench with their back to it."""
+
+    duration_s: float = 2.0  # chosen (paper 002 is silent): twice the default fall, getting up being the slower
+
+    def __post_init__(self) -> None:
+        _positive(self.duration_s, "GetUp.duration_s")
 
 
 @dataclass(frozen=True, slots=True)
@@ -189,8 +232,10 @@ class Place:
         _nonnegative(self.duration_s, "Place.duration_s")
 
 
-Action = Union[Walk, Stand, Turn, RaiseHand, CoverLens, WaitUntil, Loiter, Fall, Pick, Place]
-ACTION_TYPES = (Walk, Stand, Turn, RaiseHand, CoverLens, WaitUntil, Loiter, Fall, Pick, Place)
+Action = Union[Walk, Stand, Turn, RaiseHand, CoverLens, WaitUntil, Loiter, Fall, LieDown, GetUp, Pick, Place]
+ACTION_TYPES = (Walk, Stand, Turn, RaiseHand, CoverLens, WaitUntil, Loiter, Fall, LieDown, GetUp, Pick, Place)
+# What a person lying down (after Fall or LieDown) can do before GetUp: stay there.
+WHILE_DOWN = (Stand, WaitUntil, GetUp)
 
 SKIN_RGBA: RGBA = (0.85, 0.66, 0.53, 1.0)
 SHIRT_RGBA: RGBA = (0.22, 0.38, 0.72, 1.0)
@@ -265,12 +310,17 @@ class PersonConfig:
 
 def check_sequence(config: PersonConfig) -> None:
     """Sequence rules that need no model: Place only while carrying, one body at a time, no lens covering with the
-    carrying hand, Fall last."""
+    carrying hand, no lying down on a bench while carrying, and after a Fall or a LieDown only Stand or WaitUntil
+    (time spent lying) until a GetUp, which needs one of them before it."""
     carrying: str | None = None
+    down: tuple[int, str] | None = None  # (index, action name) of the Fall or LieDown the person lies after
     for i, action in enumerate(config.actions):
         where = f"person {config.name!r}, action {i} ({type(action).__name__})"
         if not isinstance(action, ACTION_TYPES):
             raise PeopleError(f"{where}: not an action; expected one of {[t.__name__ for t in ACTION_TYPES]}")
+        if down is not None and not isinstance(action, WHILE_DOWN):
+            raise PeopleError(f"{where}: the person is lying down after action {down[0]} ({down[1]}); only "
+                              f"{[t.__name__ for t in WHILE_DOWN]} can follow until a GetUp")
         if isinstance(action, Pick):
             if carrying is not None:
                 raise PeopleError(f"{where}: already carrying {carrying!r}; Place it first")
@@ -281,5 +331,11 @@ def check_sequence(config: PersonConfig) -> None:
             carrying = None
         elif isinstance(action, CoverLens) and carrying is not None:
             raise PeopleError(f"{where}: the right hand is carrying {carrying!r}; Place it before covering a lens")
-        elif isinstance(action, Fall) and i != len(config.actions) - 1:
-            raise PeopleError(f"{where}: Fall must be the last action (the person stays on the floor)")
+        elif isinstance(action, LieDown) and carrying is not None:
+            raise PeopleError(f"{where}: carrying {carrying!r}; Place it before lying down on a bench")
+        elif isinstance(action, (Fall, LieDown)):
+            down = (i, type(action).__name__)
+        elif isinstance(action, GetUp):
+            if down is None:
+                raise PeopleError(f"{where}: GetUp needs a Fall or a LieDown before it (the person is standing)")
+            down = None

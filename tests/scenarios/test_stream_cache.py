@@ -57,7 +57,7 @@ def recorded(tmp_path_factory) -> tuple[Path, dict[str, float]]:
 def test_a_replay_gives_the_live_runs_metrics_exactly(recorded) -> None:
     cache, live = recorded
     manifest = json.loads((cache / "manifest.json").read_text())
-    assert manifest["format"] == "rigbench-stream" and manifest["truth"] == {"segmentation": True, "true_depth": True}
+    assert manifest["format"] == "rigbench-stream" and manifest["truth"] == {"segmentation": True, "true_depth": True, "people": False}
     replay = api.run(SCENARIO, set=SMALL, from_cache=cache)
     assert _metrics(replay) == live
     assert replay.stages_s["render"] == 0 and replay.stages_s["cache"] > 0  # nothing rendered, the cache read

@@ -1,5 +1,6 @@
 """People actors: geometry of the figure, timing of scripted motion, lens covering seen through segmentation,
-carrying free bodies, ids for ground truth, determinism and validation."""
+carrying free bodies, sitting and lying on a bench, getting up, ids for ground truth, determinism and validation.
+(The Activity labels and the people's ground truth: tests/sim/test_people_truth.py.)"""
 
 from __future__ import annotations
 
@@ -10,8 +11,8 @@ import numpy as np
 import pytest
 
 from rigbench.sim.ground_truth import GeomClasses
-from rigbench.sim.people import (Clothing, CoverLens, Fall, Loiter, People, PeopleError, PersonConfig, Pick, Place,
-                                 RaiseHand, Stand, Turn, WaitUntil, Walk, attach_people, body_name)
+from rigbench.sim.people import (Clothing, CoverLens, Fall, GetUp, LieDown, Loiter, People, PeopleError, PersonConfig,
+                                 Pick, Place, RaiseHand, Stand, Turn, WaitUntil, Walk, attach_people, body_name)
 from rigbench.sim.cameras import CameraSpec
 from rigbench.sim.conventions import T_world_cvcamera
 from rigbench.sim.rig import RigConfig
@@ -90,7 +91,7 @@ def test_walk_arrives_on_time_and_feet_stay_on_the_floor() -> None:
 
     def check(t_s: float) -> None:
         s = people.state("alice")
-        if s.activity != "walking" and not arrival:
+        if s.action != "walking" and not arrival:
             arrival.append((t_s, s.xy_m))
         low = [_lowest_z(world.model, world.data, g) for g in feet]
         lowest.append(min(low))
@@ -168,11 +169,11 @@ def test_cover_lens_fills_that_camera_with_the_palm_and_leaves_the_others() -> N
     world = _robot_world([cfg])
     people = People(world.model, world.data, [cfg], np.random.default_rng(0))
     palm = world.model.geom(f"{body_name('alice', 'hand')}.palm").id
-    while people.state("alice").activity != "covering_lens":
+    while people.state("alice").action != "covering_lens":
         _run(world, people, world.time_s + 0.01)
     # The palm reaches the lens within reach_s (0.5 s) and stays for duration_s: look in the middle.
     _run(world, people, world.time_s + 1.0)
-    assert people.state("alice").activity == "covering_lens"
+    assert people.state("alice").action == "covering_lens"
     cams = (FRONT, "patrolbot/rig/front/right") + OTHER_UNITS
     seg = _segmentation(world.model, world.data, cams)
     assert np.mean(seg[FRONT] == palm) > 0.9
@@ -184,7 +185,7 @@ def test_cover_lens_fills_that_camera_with_the_palm_and_leaves_the_others() -> N
     # After the person walked away the lens is clear again.
     seg_after = _segmentation(world.model, world.data, [FRONT])[FRONT]
     assert np.mean(seg_after == palm) == 0.0
-    assert people.state("alice").activity == "standing" and people.done("alice")
+    assert people.state("alice").action == "standing" and people.done("alice")
 
 
 def test_cover_lens_follows_a_moving_camera() -> None:
@@ -213,7 +214,7 @@ def test_pick_carries_the_ball_and_place_puts_it_down() -> None:
     def watch(t_s: float) -> None:
         s = people.state("alice")
         path.append(world.data.xpos[ball].copy())
-        if s.activity == "walking":
+        if s.action == "walking":
             assert s.carrying == "ball"
             gaps.append(np.hypot(*(world.data.xpos[ball, :2] - s.xy_m)))
 
@@ -295,7 +296,7 @@ def test_turn_raise_hand_fall_and_activities() -> None:
     seen = {}
 
     def watch(t_s: float) -> None:
-        seen.setdefault(people.state("alice").activity, t_s)
+        seen.setdefault(people.state("alice").action, t_s)
         if 2.3 < t_s < 2.5:  # arm fully up after 0.5 s of the raise
             hand = m.geom(f"{body_name('alice', 'left_arm')}.hand").id
             assert d.geom_xpos[hand, 2] > 1.8
@@ -306,7 +307,7 @@ def test_turn_raise_hand_fall_and_activities() -> None:
     assert seen["raising_hand"] == pytest.approx(1.5, abs=0.003)  # 90 deg at 90 deg/s
     assert seen["running"] == pytest.approx(2.5, abs=0.003)
     assert seen["falling"] == pytest.approx(2.9, abs=0.003)  # 1 m at 2.5 m/s
-    assert people.state("alice").activity == "fallen" and people.done("alice")
+    assert people.state("alice").action == "fallen" and people.done("alice")
     assert people.state("alice").yaw_rad == pytest.approx(math.pi / 2)
     mine = np.flatnonzero(people.person_ids(m) == 0)
     head = m.geom(f"{body_name('alice', 'body')}.head").id
@@ -327,8 +328,13 @@ def test_bad_names_and_sequences_are_rejected() -> None:
         People(world.model, world.data, [PersonConfig("bob", (0.0, 0.0))], np.random.default_rng(0))
     with pytest.raises(PeopleError, match="Place without a Pick"):
         PersonConfig("alice", (0.0, 0.0), actions=(Place((1.0, 0.0), 0.06),))
-    with pytest.raises(PeopleError, match="Fall must be the last"):
-        PersonConfig("alice", (0.0, 0.0), actions=(Fall(), Stand(1.0)))
+    with pytest.raises(PeopleError, match="lying down after action 0 .Fall.; only .*GetUp"):
+        PersonConfig("alice", (0.0, 0.0), actions=(Fall(), Stand(1.0), Walk(to_xy_m=(1.0, 0.0))))
+    with pytest.raises(PeopleError, match="GetUp needs a Fall or a LieDown"):
+        PersonConfig("alice", (0.0, 0.0), actions=(Stand(1.0), GetUp()))
+    with pytest.raises(PeopleError, match="no geom 'sofa'"):
+        People(world.model, world.data, [PersonConfig("alice", (0.0, 0.0), actions=(LieDown("sofa", 1.0),))],
+               np.random.default_rng(0))
     with pytest.raises(PeopleError, match="duration_s"):
         Stand(-1.0)
     with pytest.raises(PeopleError, match="speed_m_s"):
@@ -497,3 +503,91 @@ def test_a_trembling_palm_moves_by_its_amplitude_at_its_frequency_and_a_still_on
         crossings = np.count_nonzero(np.diff(np.sign(shaking[:, axis] - still[0, axis])) != 0)
         assert 15 <= crossings <= 17
     np.testing.assert_allclose(shaking[:, 2], still[:, 2], atol=1e-9)  # in the lens plane: the distance is kept
+
+
+# -- benches, falls and getting up ----------------------------------------------------------------------------------
+BENCH = "bench_4"  # courtyard 2: seat centre (0, -4.75), along x, 2.0 x 0.5 m, top at 0.45 m
+
+
+def _lowest_of(model: mujoco.MjModel, data: mujoco.MjData, person: str, parts: tuple[str, ...]) -> float:
+    return min(_lowest_z(model, data, g) for part in parts for g in _geoms_of(model, person, part))
+
+
+def test_lie_down_sits_on_the_seat_then_lies_along_it() -> None:
+    cfg = PersonConfig("alice", start_xy_m=(0.0, -2.3), start_yaw_deg=90.0,
+                       actions=(LieDown(BENCH, duration_s=3.0, sit_s=1.0, lie_s=1.5),))
+    world = _world([cfg], scene="courtyard2")
+    people = People(world.model, world.data, [cfg], np.random.default_rng(0))
+    m, d = world.model, world.data
+    # 2 m to the point 0.2 m in front of the seat at 1.2 m/s, facing it (south), then a half turn at 90 deg/s.
+    t_sit = 2.0 / 1.2 + 2.0
+    people.update(t_sit + 1.0 - 1e-6)  # seated, just before lying down begins (1e-9 is the scripts' own tolerance)
+    mujoco.mj_kinematics(m, d)
+    assert people.state("alice").action == "sitting_down"
+    assert _lowest_of(m, d, "alice", ("body",)) == pytest.approx(0.45, abs=1e-3)  # the pelvis on the seat
+    assert _lowest_of(m, d, "alice", ("left_leg", "right_leg")) == pytest.approx(0.0, abs=1e-3)  # a foot on the floor
+    hands = [m.geom(f"{body_name('alice', 'left_arm')}.hand").id, m.geom(f"{body_name('alice', 'hand')}.palm").id]
+    for g in hands:  # resting on the thighs, in front of the seat's edge (y = -4.5), not inside the seat
+        assert d.geom_xpos[g, 1] - m.geom_rbound[g] > -4.5 or _lowest_z(m, d, g) > 0.45
+    people.update(t_sit + 2.5 + 1.0)  # lying
+    mujoco.mj_kinematics(m, d)
+    assert people.state("alice").action == "lying"
+    assert _lowest_of(m, d, "alice", ("body",)) == pytest.approx(0.45, abs=1e-3)  # on their back on the seat
+    assert _lowest_of(m, d, "alice", ("left_leg", "right_leg", "left_arm", "right_arm")) > 0.45 - 1e-3
+    head = m.geom(f"{body_name('alice', 'body')}.head").id
+    # The head towards the seat's -x end (the feet towards its +x): the hips 0.025 m off the middle, the head's
+    # centre 0.735 m beyond them, at the hips' height (0.11 m above the seat: the torso's half depth).
+    np.testing.assert_allclose(d.geom_xpos[head], (-0.025 - 0.735, -4.75, 0.45 + 0.11 + 0.01), atol=1e-3)
+    mine = np.flatnonzero(people.person_ids(m) == 0)
+    xs = np.concatenate([[d.geom_xpos[g, 0] - m.geom_rbound[g], d.geom_xpos[g, 0] + m.geom_rbound[g]] for g in mine])
+    assert xs.min() > -1.1 and xs.max() < 1.1  # the whole body within the 2 m bench (bounding spheres: 0.1 m slack)
+
+
+def test_get_up_from_a_bench_and_from_the_floor_stands_the_person_up() -> None:
+    cfgs = [PersonConfig("alice", start_xy_m=(0.0, -2.3), start_yaw_deg=90.0,
+                         actions=(LieDown(BENCH, duration_s=1.0), GetUp(2.0))),
+            PersonConfig("bob", start_xy_m=(3.0, -2.0), actions=(Fall(1.0), Stand(2.0), GetUp(2.0)))]
+    world = _world(cfgs, scene="courtyard2")
+    people = People(world.model, world.data, cfgs, np.random.default_rng(0))
+    people.update(10.0)
+    mujoco.mj_kinematics(world.model, world.data)
+    m, d = world.model, world.data
+    for name in ("alice", "bob"):
+        head = m.geom(f"{body_name(name, 'body')}.head").id
+        assert d.geom_xpos[head, 2] + m.geom_size[head, 2] == pytest.approx(1.75, abs=0.01), name
+        assert _lowest_of(m, d, name, ("left_leg", "right_leg")) == pytest.approx(0.0, abs=1e-3)
+        assert people.done(name) and people.state(name).action == "standing"
+    assert people.state("alice").xy_m == pytest.approx((0.0, -4.3), abs=1e-9)  # in front of the bench
+    assert people.state("bob").xy_m == pytest.approx((3.0, -2.0), abs=1e-9)  # where they fell
+
+
+def test_posture_changes_do_not_depend_on_the_tick_length() -> None:
+    cfg = PersonConfig("alice", start_xy_m=(2.0, -2.0), actions=(
+        LieDown(BENCH, duration_s=1.3), Stand(0.4), GetUp(1.7), Walk(to_xy_m=(2.0, -2.5), speed_m_s=2.5), Fall(0.8),
+        WaitUntil(12.0), GetUp(), Walk(to_xy_m=(3.0, -3.0), speed_m_s=5.0)))
+    finals = []
+    for dt in (0.002, 0.05, 0.37):
+        world = _world([cfg], scene="courtyard2")
+        people = People(world.model, world.data, [cfg], np.random.default_rng(0))
+        for t in np.arange(0.0, 16.0, dt):
+            people.update(float(t))
+        people.update(16.0)
+        assert people.done("alice")
+        finals.append(world.data.mocap_pos.copy())
+    np.testing.assert_allclose(finals[0], finals[1], atol=1e-9)
+    np.testing.assert_allclose(finals[0], finals[2], atol=1e-9)
+
+
+def test_bad_benches_are_rejected() -> None:
+    world = _world([PersonConfig("alice", start_xy_m=(0.0, 0.0))], scene="courtyard2")
+    for bench, message in (("floor", "not a static box"), ("lamp_1_head", "too high"),
+                           ("seating_area", "too low"), ("bench_9", r"no geom 'bench_9'.*bench_1")):
+        with pytest.raises(PeopleError, match=message):
+            People(world.model, world.data, [PersonConfig("alice", (0.0, 0.0), actions=(LieDown(bench, 1.0),))],
+                   np.random.default_rng(0))
+    with pytest.raises(PeopleError, match="Place it before lying down"):
+        PersonConfig("alice", (0.0, 0.0), actions=(Pick("ball"), LieDown(BENCH, 1.0)))
+    with pytest.raises(PeopleError, match="LieDown.sit_s"):
+        LieDown(BENCH, 1.0, sit_s=0.0)
+    with pytest.raises(PeopleError, match="loiter_s"):
+        People(world.model, world.data, [PersonConfig("alice", (0.0, 0.0))], np.random.default_rng(0), loiter_s=-1.0)

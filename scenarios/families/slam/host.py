@@ -69,10 +69,15 @@ def nav_node(ctx: RunContext) -> NavNode:
     else:
         goals = [tuple(g) for g in nav.goals_xy_m]
     navigator = Navigator(NavigatorParams(goal_time_limit_s=nav.goal_timeout_s), planner, DynamicWindow(dwa), goals)
+    prior = None
+    if nav.prior_map is not None:
+        from rigbench.scenarios.families.slam.map_io import load_prior_map
+
+        prior = load_prior_map(spec, spec.name)
     return NavNode(navigator, tuple(spec.slam.floor_cameras),
                    NavNodeParams(control_period_s=dwa.control_period_s,
                                  cover_xy_m=tuple((float(x), float(y)) for x, y in nav.goals_xy_m)),
-                   occupancy_params(ctx))
+                   occupancy_params(ctx), prior)
 
 
 class SlamHost:

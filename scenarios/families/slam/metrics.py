@@ -65,7 +65,9 @@ SLAM_METRICS: tuple[MetricDef, ...] = (
     MetricDef("lc_vertex_recall", "lower", "1", "fraction of truly revisiting keyframes with a correct closure "
               "within 3 keyframes"),
     MetricDef("true_revisit_events", "both", "1", "runs of keyframes that truly revisit an earlier place"),
-    MetricDef("collisions", "higher", "1", "contact events between the robot and the scene"),
+    MetricDef("collisions", "higher", "1", "contact episodes between the robot and the scene (contact resuming "
+              "within 1 s is the same episode)"),
+    MetricDef("contact_time_s", "higher", "s", "time the robot spent touching the scene"),
     MetricDef("path_length_m", "lower", "m", "distance the robot truly travelled"),
     MetricDef("slam_ms_per_keyframe", "higher", "ms", "wall time of the SLAM node per keyframe (all back ends)",
               timing=True),

@@ -9,8 +9,10 @@ Decisions:
 - The true grid rasterises the static scene between 2 cm and the robot's body height plus 0.1 m: what a robot
   of this height can collide with (desk tops at 0.72 m are not obstacles for a Pioneer; their legs are). The floor
   camera sees the floor under a desk, so this is the grid its map should match.
-- A collision is a contact episode (consecutive ticks of contact count once) between a robot geom and a static geom
-  other than the floor.
+- A collision is a contact episode between a robot geom and a static geom other than the floor: contact that
+  resumes within `COLLISION_GAP_S` of the last is the same episode (a robot pushing against a desk leg bounces in
+  and out of contact from one physics step to the next, and counting each touch made one push hundreds of
+  collisions). `contact_time_s` adds up the time in contact, so a long push still shows.
 - The map frame is the odometry frame, which starts at the true spawn pose: T_world_map is the identity for the
   maps and the checkpoints. ATE is evo's APE aligned at the first pose (the first keyframe comes a frame after
   the start), as `evo_ape tum trajectory_<back end>_true.tum trajectory_<back end>.tum --align_origin` gives it.
@@ -33,6 +35,7 @@ from rigbench.scenarios.families.common.trajectory import path_length_m
 from rigbench.scenarios.families.slam.host import SlamHostOutput
 from rigbench.scenarios.families.slam.loop_metrics import (checkpoint_errors, checkpoint_metric_values,
                                                            loop_closure_scores, loop_metric_values)
+from rigbench.scenarios.families.slam.map_io import write_run_map
 from rigbench.scenarios.families.slam.map_metrics import labels_in_world, map_metric_values, map_scores
 from rigbench.scenarios.families.slam.trajectory_io import planar_errors
 from rigbench.scenarios.families.slam.task import scene_floor_bounds
@@ -42,6 +45,7 @@ from rigbench.sim.robot_spec import ROBOT_SPECS
 GRID_BAND_BOTTOM_M = 0.02
 GRID_BAND_MARGIN_M = 0.1
 EXPLORED_AT_S = 60.0
+COLLISION_GAP_S = 1.0
 CHECKPOINT_STREAM = 4004  # the checkpoints' random stream, beside the run's seed
 
 
@@ -91,7 +95,9 @@ class SlamScorer:
         self._obstacle_geom = (classes.cls == GeomClasses.STATIC) & (model.geom_type != mujoco.mjtGeom.mjGEOM_PLANE)
         self.backends: dict[str, _BackendTrack] = {}
         self.collisions = 0
-        self._touching = False
+        self._last_contact_s = -math.inf
+        self._last_stamp_s: float | None = None
+        self.contact_time_s = 0.0
         self._true_path: list[np.ndarray] = []
         self._last_node = None
         self._explored_60 = math.nan
@@ -106,9 +112,13 @@ class SlamScorer:
             self._true_path.append(truth.T_world_base)
         touching = any((self._robot_geom[a] and self._obstacle_geom[b]) or (self._robot_geom[b] and self._obstacle_geom[a])
                        for a, b in truth.contacts.tolist())
-        if touching and not self._touching:
-            self.collisions += 1
-        self._touching = touching
+        if touching:
+            if obs.stamp_s - self._last_contact_s > COLLISION_GAP_S:
+                self.collisions += 1
+            if self._last_stamp_s is not None:
+                self.contact_time_s += obs.stamp_s - self._last_stamp_s
+            self._last_contact_s = obs.stamp_s
+        self._last_stamp_s = obs.stamp_s
         if not isinstance(output, SlamHostOutput):
             return {}
         node = output.node
@@ -186,6 +196,7 @@ class SlamScorer:
                                                          else math.inf if both.closures else 1.0)
             metrics["ate_front_back_over_front"] = both.ate_m() / front.ate_m() if front.ate_m() > 0 else math.nan
         metrics["collisions"] = float(self.collisions)
+        metrics["contact_time_s"] = self.contact_time_s
         metrics["path_length_m"] = path_length_m(self._true_path)
         grid = self.grid
         for camera in self.slam.floor_cameras:
@@ -216,3 +227,5 @@ class SlamScorer:
         plot_trajectories(out_dir / "slam_trajectories.png", primary, self.backends, grid)
         plot_maps(out_dir / "slam_maps.png", self._last_node, grid,
                   {c: self.entries[c].floor_preset for c in self.slam.floor_cameras})
+        for camera in self.slam.floor_cameras:  # what a later run can navigate on (`slam.nav.prior_map`)
+            write_run_map(out_dir / f"map_{camera}.yaml", self._last_node.maps[camera], self.ctx, camera)

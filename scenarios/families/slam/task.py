@@ -40,6 +40,9 @@ class NavSpec(_Strict):
                                                        "to move between, in order, repeated (mode goals)")
     goal_tolerance_m: Float = Field(0.3, gt=0, le=2.0)
     goal_timeout_s: Float = Field(90.0, gt=0, le=3600)
+    prior_map: str | None = Field(None, description="a map to navigate on from the start: a name of scenarios/maps/ "
+                                  "or an absolute path to a map .yaml (as a slam run writes: map_<camera>.yaml), "
+                                  "built in this scene from this spawn")
 
 
 class SlamSpec(_Strict):
@@ -124,11 +127,29 @@ def validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
         if nav.mode == "explore" and nav.goals_xy_m:
             raise ScenarioError(file, "slam.nav.goals_xy_m", "mode explore chooses its own goals; remove the list")
         bounds = scene_floor_bounds(spec.world.scene)
+        prior = None
+        if nav.prior_map is not None:
+            from rigbench.scenarios.families.slam.map_io import load_prior_map
+
+            prior = load_prior_map(spec, file)
         for i, (x, y) in enumerate(nav.goals_xy_m):
             if bounds is not None and not (bounds[0] < x < bounds[2] and bounds[1] < y < bounds[3]):
                 raise ScenarioError(file, f"slam.nav.goals_xy_m[{i}]", f"goal ({x:g}, {y:g}) is outside the map of "
                                     f"scene {spec.world.scene!r} (x in [{bounds[0]:g}, {bounds[2]:g}], "
                                     f"y in [{bounds[1]:g}, {bounds[3]:g}])")
+            if prior is not None:
+                _check_goal_on_map(file, i, x, y, prior)
+
+
+def _check_goal_on_map(file: str, i: int, x: float, y: float, prior) -> None:
+    """A goal the prior map places inside an obstacle cannot be reached: refused before the run."""
+    from rigbench.algorithms.slam.types import OBSTACLE
+
+    g = prior.geometry
+    r, c = g.cell_of(x, y)
+    if 0 <= r < g.shape[0] and 0 <= c < g.shape[1] and prior.labels[r, c] == OBSTACLE:
+        raise ScenarioError(file, f"slam.nav.goals_xy_m[{i}]", f"goal ({x:g}, {y:g}) is on an obstacle of the prior "
+                            "map; move it onto free floor")
 
 
 def scene_floor_bounds(scene: str) -> tuple[float, float, float, float] | None:

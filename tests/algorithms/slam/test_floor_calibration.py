@@ -17,10 +17,10 @@ import pytest
 from rigbench.algorithms.slam.floor_calibration import (
     FloorHomography,
     MarkerSpec,
-    _normaliser,
     calibrate_floor_homography,
     detect_markers,
 )
+from rigbench.algorithms.homography import normalised_condition
 from rigbench.algorithms.slam.types import SlamInputError
 from rigbench.algorithms.types import CameraIntrinsics
 
@@ -152,7 +152,7 @@ def test_a_real_floor_camera_is_well_conditioned(preset: str) -> None:
     # Backs CalibrationParams.max_condition's comment: a true floor camera is far below the 1e6 refusal.
     H = analytic_homography(preset)
     xy = np.array(LAYOUT[preset][:4])
-    assert np.linalg.cond(_normaliser(project(H, xy)) @ H @ np.linalg.inv(_normaliser(xy))) < 1e3
+    assert normalised_condition(H, xy, project(H, xy)) < 1e3
 
 
 def test_missing_markers_are_named() -> None:

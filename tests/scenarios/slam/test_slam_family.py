@@ -92,3 +92,49 @@ def test_the_odometry_back_end_is_the_odometry_at_its_keyframes(short_drive) -> 
     # the same keyframe policy on the same frames: the baseline has exactly the primary's vertices
     assert np.array_equal(stamps_odo, stamps_fb)
     assert np.all(np.diff(T_odo[:, 0, 3]) > -0.5)  # chained odometry, no jumps
+
+
+@pytest.mark.slow
+def test_a_run_writes_its_maps_and_a_navigation_scenario_takes_one(short_drive, tmp_path: Path) -> None:
+    import yaml
+
+    from rigbench.algorithms.slam.map_file import load_map
+
+    _, folder = short_drive
+    saved = load_map(folder / "map_floor.yaml")
+    assert saved.metadata["scene"] == "office" and saved.metadata["floor_camera"] == "floor"
+    assert np.count_nonzero(saved.labels == 0) > 1000  # the strip driven is free floor
+    spec = load("nav/goal_pairs", [f"slam.nav.prior_map={folder / 'map_floor.yaml'}"])
+    assert spec.slam.nav.prior_map.endswith("map_floor.yaml")
+    # the same map claiming another scene, or an edited scene file, is refused before any simulation
+    doc = yaml.safe_load((folder / "map_floor.yaml").read_text())
+    for key, value, words in (("scene", "lab", "another scene"), ("scene_sha256", "0" * 64, "another version"),
+                              ("spawn", [1.0, 0.0, 0.0], "another spawn")):
+        edited = {**doc, "image": str(folder / "map_floor.pgm"), "rigbench": {**doc["rigbench"], key: value}}
+        path = tmp_path / f"{key}.yaml"
+        path.write_text(yaml.safe_dump(edited))
+        with pytest.raises(ScenarioError) as info:
+            load("nav/goal_pairs", [f"slam.nav.prior_map={path}"])
+        assert info.value.field == "slam.nav.prior_map" and words in str(info.value), info.value
+
+
+@pytest.mark.parametrize(("value", "words"), [("no_such_map", "no map file"), ("relative/map.yaml", "absolute path")])
+def test_a_prior_map_that_is_not_there_is_refused(value: str, words: str) -> None:
+    with pytest.raises(ScenarioError) as info:
+        load("nav/goal_pairs", [f"slam.nav.prior_map={value}"])
+    assert info.value.field == "slam.nav.prior_map" and words in str(info.value)
+
+
+def test_a_goal_on_an_obstacle_of_the_prior_map_is_refused(tmp_path: Path) -> None:
+    from rigbench.algorithms.slam.map_file import LabelMap, save_map
+    from rigbench.algorithms.slam.types import OBSTACLE, GridGeometry
+    from rigbench.scenarios.families.slam.map_io import identity
+
+    spec = load("nav/goal_pairs")
+    labels = np.zeros((20, 20), np.int8)
+    labels[5:15, 5:15] = OBSTACLE  # (-1.5..0.5 m)^2 blocked
+    save_map(tmp_path / "m.yaml", LabelMap(labels, GridGeometry(0.2, (-2.5, -2.5), (20, 20)), identity(spec)))
+    load("nav/goal_pairs", [f"slam.nav.prior_map={tmp_path / 'm.yaml'}"])  # its goals are clear of it
+    with pytest.raises(ScenarioError) as info:
+        load("nav/goal_pairs", [f"slam.nav.prior_map={tmp_path / 'm.yaml'}", "slam.nav.goals_xy_m=[[0, 0], [3, 0]]"])
+    assert info.value.field == "slam.nav.goals_xy_m[0]" and "obstacle of the prior map" in str(info.value)

@@ -1,0 +1,1 @@
+"""The surveillance family: paper 002's pedestrian tracking, activities, camera placement and dual camera."""

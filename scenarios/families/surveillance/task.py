@@ -1,0 +1,132 @@
+"""The surveillance part of a scenario file: the `surveillance` section (paper 002) and its checks.
+
+Light on purpose (pydantic only): the loader validates with it before anything is built. What the section says:
+- `cameras`: the fixed cameras the tracker watches (world-mounted or on a scene's mount site); the first is the one
+  scored in the image and the one that steers a PTZ camera.
+- `area_of_interest_xy_m`: the operator's area of interest on the ground (a polygon, metres, world frame): the
+  tracker is configured with it, and the truth labels a person inside it `in_area_of_interest`.
+- `loiter_after_s`, `loiter_radius_m`: the operator's definition of loitering (paper 002 gives none): a person who
+  has stayed within the radius that long. One definition for the classifier and the truth.
+- `alert_from`: the least urgent activity (Table 1) an operator is alerted to.
+- `markers`: the name prefix of the scene's ground markers (section 3.2.1's calibration): their measured positions
+  and their pixels in the camera's view of the empty scene give each camera's homography; or `homography` gives
+  one camera's image-to-ground matrix directly (a user's own calibration).
+- `ptz`: the dual camera (section 6): the PTZ camera the first fixed camera steers.
+- `tracker`: overrides of the tracker's parameters (algorithms/tracking/pipeline.py).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from rigbench.algorithms.types import Activity
+from rigbench.scenarios.errors import ScenarioError
+from rigbench.scenarios.families.base import LoadOptions, Section
+from rigbench.scenarios.spec import Bool, Coord, Float, ScenarioSpec
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class PtzSpec(_Strict):
+    camera: str = Field(description="a `ptz_vcc50i` camera entry")
+    fill_fraction: Float = Field(0.8, gt=0.05, le=1.0, description="of the PTZ image the person should fill")
+    lead_by_slew_time: Bool = Field(False, description="aim where the track will be when the head arrives (ours; "
+                                    "the paper aims at the current position)")
+
+
+class SurveillanceSpec(_Strict):
+    cameras: tuple[str, ...] = Field(min_length=1, max_length=8)
+    area_of_interest_xy_m: tuple[tuple[Coord, Coord], ...] = Field((), max_length=64)
+    loiter_after_s: Float = Field(10.0, gt=0, le=600)
+    loiter_radius_m: Float = Field(2.0, gt=0, le=20)
+    alert_from: str = "running"
+    markers: str = Field("marker_", pattern=r"^[A-Za-z0-9_]+$")
+    homography: tuple[tuple[Float, Float, Float], tuple[Float, Float, Float], tuple[Float, Float, Float]] | None = \
+        Field(None, description="image (px) to ground (m) of the first camera, instead of the markers")
+    ptz: PtzSpec | None = None
+    tracker: dict[str, Any] = Field(default_factory=dict)
+
+
+SECTIONS: dict[str, Section] = {"surveillance": Section(SurveillanceSpec, required=True)}
+
+# A homography whose normalised condition number exceeds this maps the image onto a line or a point: refused.
+MAX_CONDITION = 1e8
+
+
+def check_homography(file: str, field: str, H: Any) -> np.ndarray:
+    M = np.asarray(H, np.float64)
+    if M.shape != (3, 3) or not np.all(np.isfinite(M)):
+        raise ScenarioError(file, field, "expected 3 x 3 finite numbers")
+    s = np.linalg.svd(M / np.abs(M).max(), compute_uv=False) if np.abs(M).max() > 0 else np.zeros(3)
+    if s[-1] <= 0 or s[0] / s[-1] > MAX_CONDITION:
+        raise ScenarioError(file, field, "a singular homography (it maps the image onto a line or a point); "
+                            "expected an invertible image-to-ground matrix")
+    return M
+
+
+def _polygon_area_m2(points: tuple[tuple[float, float], ...]) -> float:
+    xy = np.asarray(points, np.float64)
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
+    section: SurveillanceSpec = spec.surveillance
+    cameras = {c.name: c for c in spec.cameras}
+    for i, name in enumerate(section.cameras):
+        cam = cameras.get(name)
+        if cam is None:
+            raise ScenarioError(file, f"surveillance.cameras[{i}]", f"no camera {name!r} among `cameras:` "
+                                f"({', '.join(cameras) or 'none'})")
+        if cam.preset is not None or cam.kind != "rgb":
+            raise ScenarioError(file, f"surveillance.cameras[{i}]", f"camera {name!r} must be an rgb camera given "
+                                "in full (the tracker's colour frames), not a preset")
+    if len(set(section.cameras)) != len(section.cameras):
+        raise ScenarioError(file, "surveillance.cameras", "a camera is listed twice")
+    aoi = section.area_of_interest_xy_m
+    if aoi and (len(aoi) < 3 or _polygon_area_m2(aoi) < 1e-3):
+        raise ScenarioError(file, "surveillance.area_of_interest_xy_m", "expected a polygon of at least three "
+                            "corners enclosing an area (or none)")
+    try:
+        Activity.parse(section.alert_from)
+    except ValueError as e:
+        raise ScenarioError(file, "surveillance.alert_from", str(e)) from None
+    if section.homography is not None:
+        check_homography(file, "surveillance.homography", section.homography)
+    _check_tracker(file, section.tracker)
+    if (section.ptz is not None) != (spec.scorer == "dual_camera"):
+        raise ScenarioError(file, "surveillance.ptz", "the dual camera (a `ptz:` section) is scored by "
+                            "`scorer: dual_camera`, and that scorer needs one")
+    if section.ptz is not None:
+        cam = cameras.get(section.ptz.camera)
+        if cam is None or cam.preset != "ptz_vcc50i":
+            raise ScenarioError(file, "surveillance.ptz.camera", f"expected a `ptz_vcc50i` camera among `cameras:`, "
+                                f"got {section.ptz.camera!r}")
+
+
+
+def _check_tracker(file: str, given: dict[str, Any]) -> None:
+    """`tracker:` names stages and their parameters (the dataclasses of algorithms/tracking/), numbers or flags."""
+    import dataclasses
+
+    from rigbench.scenarios.families.surveillance.host import STAGES
+
+    for stage, values in given.items():
+        if stage not in STAGES:
+            raise ScenarioError(file, f"surveillance.tracker.{stage}", f"unknown stage; expected one of "
+                                f"{', '.join(STAGES)}")
+        if not isinstance(values, dict):
+            raise ScenarioError(file, f"surveillance.tracker.{stage}", "expected a mapping of parameters")
+        names = {f.name for f in dataclasses.fields(STAGES[stage])} - {"loiter_time_s", "loiter_radius_m",
+                                                                        "alert_level"}
+        for key, value in values.items():
+            if key not in names:
+                raise ScenarioError(file, f"surveillance.tracker.{stage}.{key}", f"unknown parameter; expected one "
+                                    f"of {', '.join(sorted(names))}")
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ScenarioError(file, f"surveillance.tracker.{stage}.{key}", f"expected a number, got {value!r}")
