@@ -198,7 +198,8 @@ def _simulate(spec: ScenarioSpec, seed: int, result: RunResult, out_dir: Path | 
     if from_cache is not None:
         from_cache.check(observation_key(spec, seed), asdict(truth_needs))
     config = sensor_config(spec, truth_needs)
-    if truth_needs.segmentation and not (family.truth_needs(spec).segmentation or spec.sensors.segmentation):
+    scorer_needs = family.truth_needs(spec)
+    if truth_needs.segmentation and not (scorer_needs.segmentation or scorer_needs.people or spec.sensors.segmentation):
         # Only the recording wants segmentation, and it logs every (image_every x segmentation_every)-th frame's.
         config = replace(config, segmentation_every=spec.record.image_every * spec.record.segmentation_every)
     # What a stream cache of this run holds: segmentation of a fraction of the frames is none a scorer could use.

@@ -14,6 +14,9 @@ boundaries. numpy only, no ground truth.
   `replan_changed_fraction` of its cells changed label, or when the rest of the path now crosses cells the robot
   may not enter;
 - within the goal tolerance (DwaParams.goal_tolerance_m): "reached", braking;
+- stalled (the pose has moved less than `stall_motion_m` over the last `stall_time_s` of driving, turning
+  or not): "recovering": reverse straight at `backoff_v_m_s` for `backoff_s`, with a blocked
+  point remembered ahead of where the robot stalled, then plan again;
 - otherwise DWA towards a point `lookahead_m` ahead along the path of the robot's projection onto it ("driving",
   or "planning" on a tick that planned); once that point is the goal itself, DWA also keeps to speeds that can
   stop there.
@@ -25,6 +28,13 @@ Decisions:
   so a path that passes near itself cannot make it skip a stretch.
 - One fixed time limit per goal: the paper gives none; 90 s covers a crossing of the 10 x 10 m office with detours
   at DWA's cautious speeds (about 0.3 m/s on average).
+- Stall recovery (ours, as a robot's navigation stack has its recovery behaviours): pressed against an obstacle
+  the floor camera did not map (a desk leg in its blind zone or of the floor's colour, a pose off after a wrong loop
+  closure), DWA's window holds only creeping commands that cannot move the robot, and nothing else would end the
+  push before the goal's time limit. The obstacle is where the robot was heading: a point at the robot's radius
+  plus `blocked_margin_m` ahead, which DWA then treats as an obstacle point for the rest of the run (a bumper's
+  memory from odometry alone). Not the planner: blocked points between desk legs can wall the robot in on the
+  map, and every goal would then be given up at once (exploration gave up hundreds in 90 s that way).
 - The host passes the keyframe positions (`visited_xy`, e.g. SlamOutput.poses[:, :2]) for the explorer's revisits:
   loop closures can only happen at keyframes.
 """
@@ -44,7 +54,7 @@ from rigbench.algorithms.navigation.planner import GridPlanner, Path, PlanningEr
 from rigbench.algorithms.slam.types import GridGeometry
 from rigbench.algorithms.types import Pose2D, WheelCommand
 
-NavState = Literal["planning", "driving", "reached", "blocked", "done"]
+NavState = Literal["planning", "driving", "recovering", "reached", "blocked", "done"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -57,6 +67,15 @@ class NavigatorParams:
     # global map re-anchored after a loop closure): 1 % of a 10 x 10 m map is 1 m^2: chosen.
     replan_changed_fraction: float = 0.01
     max_goals: int | None = None  # stop ("done") after this many goals, reached or given up; None: never
+    # Stalled: less than 5 cm in 8 s of driving. Turning in place does not count as moving: pressed against a leg
+    # the robot pivots about it, and its odometry turns with it, while DWA creeps. A half turn to face a new path
+    # takes about 5 s at DWA's turning rates, less than the window: chosen. Back off 1.5 s at 0.15 m/s (22 cm,
+    # enough to turn free of a leg at the robot's side); the blocked point 5 cm beyond the robot's radius ahead.
+    stall_time_s: float = 8.0
+    stall_motion_m: float = 0.05
+    backoff_s: float = 1.5
+    backoff_v_m_s: float = -0.15
+    blocked_margin_m: float = 0.05
 
     def __post_init__(self) -> None:
         if not (self.lookahead_m > 0 and self.goal_time_limit_s > 0 and 0 <= self.replan_changed_fraction
@@ -122,6 +141,14 @@ class Navigator:
         self._progress_m = 0.0  # arc length along the path of the robot's projection onto it
         self._plan_labels: npt.NDArray[np.int8] | None = None
         self._plan_geometry: GridGeometry | None = None
+        self._driving: list[tuple[float, Pose2D]] = []  # (stamp, pose) while driving, the last stall_time_s
+        self._backoff_until_s = -np.inf
+        self._blocked_xy = np.zeros((0, 2))  # where the robot stalled: obstacles for DWA and the planner
+
+    @property
+    def blocked_xy(self) -> npt.NDArray[np.float64]:
+        """(K, 2) the points the robot stalled against, map frame."""
+        return self._blocked_xy.copy()
 
     def command(self, stamp_s: float, pose: Pose2D, velocity: tuple[float, float], labels: npt.NDArray[np.int8],
                 geometry: GridGeometry, obstacle_xy: npt.ArrayLike, *, visited_xy: npt.ArrayLike = ()) -> NavStep:
@@ -158,6 +185,18 @@ class Navigator:
             self._finish_goal()
             return NavStep(brake, goal, None, "reached", None, path)
 
+        if stamp_s < self._backoff_until_s:
+            return NavStep(WheelCommand(self.params.backoff_v_m_s, 0.0), goal, None, "recovering", None, self._path)
+        if self._stalled(stamp_s, pose):
+            ahead = self.dwa.params.robot_radius_m + self.params.blocked_margin_m
+            self._blocked_xy = np.vstack([self._blocked_xy, here + ahead * np.array([np.cos(pose.theta_rad),
+                                                                                     np.sin(pose.theta_rad)])])
+            self._backoff_until_s = stamp_s + self.params.backoff_s
+            self._path, self._driving = None, []
+            return NavStep(WheelCommand(self.params.backoff_v_m_s, 0.0), goal, None, "recovering", None, None)
+        if len(self._blocked_xy):
+            obstacle_xy = np.vstack([np.asarray(obstacle_xy, np.float64).reshape(-1, 2), self._blocked_xy])
+
         path = self._path
         planned = False
         if path is None or self._map_invalidates_plan(path, labels, geometry):
@@ -173,6 +212,17 @@ class Navigator:
         waypoint = _point_at(path, target_m)
         result = self.dwa.plan(pose, velocity, waypoint, obstacle_xy, final=target_m >= path.length_m)
         return NavStep(result.command, goal, waypoint, "planning" if planned else "driving", result, path)
+
+    def _stalled(self, stamp_s: float, pose: Pose2D) -> bool:
+        """Whether the robot has been driving for stall_time_s without moving (see the module docstring)."""
+        self._driving.append((stamp_s, pose))
+        # keep the newest pose at least stall_time_s old as the window's start
+        while len(self._driving) > 1 and stamp_s - self._driving[1][0] >= self.params.stall_time_s:
+            self._driving.pop(0)
+        if stamp_s - self._driving[0][0] < self.params.stall_time_s:
+            return False
+        xy = np.array([[p.x_m, p.y_m] for _, p in self._driving])
+        return float(np.max(np.linalg.norm(xy - xy[0], axis=1))) < self.params.stall_motion_m
 
     def _take_goal(self, pose: Pose2D, labels: npt.NDArray[np.int8], geometry: GridGeometry,
                    visited_xy: npt.ArrayLike, stamp_s: float) -> Goal | None:
@@ -208,6 +258,7 @@ class Navigator:
         return NavStep(brake, goal, None, "blocked", None, None, reason)
 
     def _finish_goal(self) -> None:
+        self._driving = []
         self._goal = None
         self._path = None
         self._plan_labels = None

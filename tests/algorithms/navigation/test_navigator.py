@@ -148,3 +148,37 @@ def test_bad_goal_lists_are_refused() -> None:
         Navigator(NavigatorParams(), GridPlanner(), DynamicWindow(), [])
     with pytest.raises(ValueError, match="max_goals"):
         NavigatorParams(max_goals=0)
+
+
+def test_a_robot_that_does_not_move_backs_off_and_remembers_where_it_stalled() -> None:
+    # an invisible obstacle: the commands go out, the pose stays (a robot pressed against a leg the map lacks)
+    nav = goal_pairs()
+    labels = two_rooms()
+    pose = Pose2D(*A, 0.5)
+    states = []
+    period_s = 1.013 * DT  # ticks that do not divide the stall window
+    for tick in range(int(round(10.0 / period_s))):
+        step = nav.command(tick * period_s, pose, (0.0, 0.0), labels, GEOMETRY, boundary_xy(labels))
+        states.append(step.state)
+        if step.state == "recovering":
+            break
+    assert states[-1] == "recovering"
+    assert (len(states) - 1) * period_s == pytest.approx(NavigatorParams().stall_time_s, abs=period_s)
+    assert step.command.v_m_s < 0 and step.command.omega_rad_s == 0.0
+    ahead = DwaParams().robot_radius_m + NavigatorParams().blocked_margin_m
+    assert nav.blocked_xy == pytest.approx(np.array([[A[0] + ahead * math.cos(0.5), A[1] + ahead * math.sin(0.5)]]))
+    # backing off for backoff_s, then planning again, around the blocked point
+    t0 = len(states) * period_s
+    backing = [nav.command(t0 + k * DT, pose, (0.0, 0.0), labels, GEOMETRY, boundary_xy(labels)).state
+               for k in range(int(round(NavigatorParams().backoff_s / DT)) - 1)]
+    assert set(backing) == {"recovering"}
+    step = nav.command(t0 + 2.0, pose, (0.0, 0.0), labels, GEOMETRY, boundary_xy(labels))
+    assert step.state == "planning" and step.path is not None
+
+
+def test_a_half_turn_in_place_is_not_a_stall() -> None:
+    nav = goal_pairs()
+    labels = two_rooms()
+    for tick in range(int(round(0.8 * NavigatorParams().stall_time_s / DT))):
+        pose = Pose2D(*A, 0.02 * tick)  # 0.4 rad/s on the spot
+        assert nav.command(tick * DT, pose, (0.0, 0.4), labels, GEOMETRY, boundary_xy(labels)).state != "recovering"

@@ -75,7 +75,8 @@ def test_the_marker_homography_maps_ground_points_where_the_camera_sees_them(sce
 def short_run(tmp_path_factory) -> tuple:
     folder = tmp_path_factory.mktemp("courtyard")
     # 12 s: pedestrian 1 walks into view, pedestrian 2 walks in and falls
-    result = run(load("surveillance/courtyard1", ["duration_s=12", "world.lighting=[]"]), out_dir=folder)
+    result = run(load("surveillance/courtyard1", ["duration_s=12", "world.lighting=[]"]), out_dir=folder,
+                 rerun_path=folder / "run.rrd")
     assert result.error is None, result.traceback
     return result, folder
 
@@ -92,6 +93,7 @@ def test_a_short_courtyard_run_is_scored_for_both_trackers(short_run) -> None:
     assert m["mota"] > 0.5 and m["ground_error_cm"] < 60
     for name in ("gt.txt", "tracks.txt", "tracks_baseline.txt"):
         assert (folder / name).stat().st_size > 100
+    assert (folder / "run.rrd").stat().st_size > 100_000  # the family's views logged beside the camera
 
 
 @pytest.mark.slow
