@@ -338,7 +338,7 @@ def _run_live(loop: _Loop, spec: ScenarioSpec, world: Any, suite: SensorSuite, p
                         loiter_s=spec.people.loiter_s)
     lighting = None
     if spec.world.lighting:
-        from rigbench.sim.lighting import LightSchedule, LightStep
+        from rigbench.sim.lighting import LightSchedule, LightStep, apply_lighting
 
         lighting = LightSchedule.for_model(world.model, tuple(LightStep(s.light, s.at_s, s.scale)
                                                               for s in spec.world.lighting))
@@ -360,8 +360,6 @@ def _run_live(loop: _Loop, spec: ScenarioSpec, world: Any, suite: SensorSuite, p
             people.update(world.time_s)
             spent["people"] += clock() - t
         if lighting is not None:
-            from rigbench.sim.lighting import apply_lighting
-
             apply_lighting(world.model, lighting, world.time_s)
         obs, truth = suite.capture(step, people)  # its stages are counted inside the suite
         loop.observe(step, obs, truth)
