@@ -160,13 +160,28 @@ class PtzCommand:
     hfov_deg: float | None = None
 
 
+@dataclass(frozen=True, slots=True)
+class TripodCommand:
+    """Where to put a tripod's head (by hand, at once): world metres, heading counter-clockwise from the world x
+    axis, tilt positive up, radians; `hfov_deg` zooms its lens (None keeps the zoom)."""
+
+    x_m: float
+    y_m: float
+    z_m: float
+    yaw_rad: float
+    tilt_rad: float
+    hfov_deg: float | None = None
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class Commands:
-    """Set-points for the next control tick. `Commands()` commands nothing: scripted motion drives the robot and the
-    PTZ heads hold where they are."""
+    """Set-points for the next control tick. `Commands()` commands nothing: scripted motion drives the robot, the
+    PTZ heads hold where they are, carts stop and tripods stay."""
 
     wheels: WheelCommand | None = None
     ptz: dict[str, PtzCommand] = field(default_factory=dict)  # PTZ camera name -> set-point
+    carts: dict[str, WheelCommand] = field(default_factory=dict)  # camera cart name -> velocity set-point
+    tripods: dict[str, TripodCommand] = field(default_factory=dict)  # tripod name -> where it is put
 
 
 class Activity(StrEnum):

@@ -21,7 +21,18 @@ def world_config(spec: ScenarioSpec, *, sensor_visuals: bool = True) -> WorldCon
     """The world of a scenario (the offscreen buffer is sized by sim for the views its sensors render)."""
     return WorldConfig(scene=spec.world.scene, robot=spec.world.robot, spawn=spec.world.spawn, rig=rig_config(spec),
                        cameras=tuple(camera_spec(c) for c in spec.cameras), timestep_s=spec.world.timestep_s,
-                       sensor_visuals=sensor_visuals)
+                       sensor_visuals=sensor_visuals, mounts=mount_configs(spec))
+
+
+def mount_configs(spec: ScenarioSpec) -> tuple:
+    """The scenario's camera carts and tripods (sim/carts.py)."""
+    if not spec.world.mounts:
+        return ()
+    from rigbench.sim.carts import MountConfig
+
+    return tuple(MountConfig(m.name, m.kind, (float(m.start[0]), float(m.start[1])), m.start_yaw_deg,
+                             height_m=m.height_m, start_tilt_deg=m.start_tilt_deg, slip_std=m.slip_std)
+                 for m in spec.world.mounts)
 
 
 def sensor_config(spec: ScenarioSpec, truth: TruthRequest = TruthRequest()) -> SensorConfig:
@@ -125,7 +136,8 @@ def people_configs(spec: ScenarioSpec, seed: int, camera_names: Mapping[str, str
                                   height_m=person.height_m, start_s=max(0.0, person.start_s + dt),
                                   actions=tuple(actions), shirt_rgba=(*wear.shirt_rgb, 1.0),
                                   trousers_rgba=(*wear.trousers_rgb, 1.0),
-                                  clothing=P.Clothing(wear.pattern, wear.scale_m, (*wear.pattern_rgb, 1.0))))
+                                  clothing=P.Clothing(wear.pattern, wear.scale_m, (*wear.pattern_rgb, 1.0)),
+                                  eye_chart=person.eye_chart))
     return tuple(out)
 
 

@@ -345,6 +345,7 @@ def _run_live(loop: _Loop, spec: ScenarioSpec, world: Any, suite: SensorSuite, p
     motion = Motion(spec.motion, world, waypoints_xy(spec, world) if spec.motion.kind == "waypoints" else None)
     heads = ptz_heads(world, {name: (calibration[name].intrinsics.width_px, calibration[name].intrinsics.height_px)
                               for name in world.names.ptz})
+    mounts = world_mounts(world, spec, calibration, seed)
     clock, spent = time.perf_counter, loop.spent
     spent["build"] = clock() - loop.t0
     for step in range(loop.steps):
@@ -355,6 +356,8 @@ def _run_live(loop: _Loop, spec: ScenarioSpec, world: Any, suite: SensorSuite, p
             motion.update(world, loop.control_dt, commands.wheels)
             for name, head in heads.items():
                 head.step(commands.ptz.get(name), loop.control_dt)
+            if mounts is not None:
+                mounts.step(commands.carts, commands.tripods, loop.control_dt)
             t, spent["control"] = clock(), spent["control"] + clock() - t
         if people is not None:
             people.update(world.time_s)
@@ -367,6 +370,23 @@ def _run_live(loop: _Loop, spec: ScenarioSpec, world: Any, suite: SensorSuite, p
         world.step()
         spent["physics"] += clock() - t
     return motion.metrics(), dict(suite.delivered), suite.expected(loop.steps)
+
+
+def world_mounts(world: Any, spec: ScenarioSpec, calibration: Any, seed: int) -> Any:
+    """The carts and tripods of the world (sim/carts.py), each cart with its own slip stream; None without any."""
+    if not world.config.mounts:
+        return None
+    from rigbench.sim.carts import build_mounts
+
+    sites = {m.name: m.site for m in world.config.mounts}
+    cameras_on: dict[str, dict[int, tuple[int, int]]] = {}
+    for entry in spec.cameras:
+        for name, site in sites.items():
+            if entry.mount == site:
+                intr = calibration[entry.name].intrinsics
+                cameras_on.setdefault(name, {})[world.camera_id(entry.name)] = (intr.width_px, intr.height_px)
+    return build_mounts(world.model, world.data, world.config.mounts, cameras_on,
+                        lambda name: rng_for(spec.name, seed, f"mount.{name}"))
 
 
 class CacheReplayError(RuntimeError):

@@ -50,12 +50,26 @@ class LightStepSpec(_Strict):
     scale: Float = Field(ge=0, le=20)
 
 
+class MountSpec(_Strict):
+    """A camera cart (a small robot a host drives, paper 002's eROSI) or a tripod (moved by hand at a host's
+    command), carrying the cameras mounted on `<name>_mast` or `<name>_head` (sim/carts.py)."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_]+$", max_length=64)
+    kind: Literal["cart", "tripod"]
+    start: tuple[Coord, Coord]
+    start_yaw_deg: Angle = 0.0
+    height_m: Float = Field(1.0, ge=0.1, le=5.0, description="the camera's height: a cart's mast, a tripod's head")
+    start_tilt_deg: Float = Field(0.0, ge=-90, le=90, description="a tripod head's pitch at the start, positive up")
+    slip_std: Float = Field(0.05, ge=0, le=0.5, description="a cart's wheel slip, of its commanded velocities")
+
+
 class WorldSpec(_Strict):
     scene: str = Field("office", description="a scene of scenes/ by name, or an absolute path to an MJCF file")
     robot: Literal["patrolbot", "pioneer3dx"] | None = "patrolbot"
     spawn: tuple[Coord, Coord, Angle] | None = Field(None, description="x_m, y_m, yaw_deg; default: the scene's spawn site")
     timestep_s: Float = Field(0.002, ge=1e-4, le=0.01)
     lighting: tuple[LightStepSpec, ...] = Field((), max_length=100, description="sudden light changes during the run")
+    mounts: tuple[MountSpec, ...] = Field((), max_length=16, description="camera carts and tripods")
 
     @field_validator("scene")
     @classmethod
@@ -280,6 +294,7 @@ class PersonSpec(_Strict):
     start_s: Float = Field(0.0, ge=0, le=3600, description="the script starts then (standing still before)")
     height_m: Float = Field(1.75, gt=1.0, lt=2.2)
     clothing: ClothingSpec = ClothingSpec()
+    eye_chart: Bool = Field(False, description="carries paper 002's eye chart at each side (sim/people/eye_chart.py)")
     actions: tuple[ActionSpec, ...] = ()
 
 

@@ -160,12 +160,19 @@ def encode_truth(truth: Any, blob: _Blob) -> dict[str, Any]:
 
 def encode_commands(commands: Commands) -> dict[str, Any] | None:
     """A host's commands as JSON, None for "nothing commanded" (the scripted motion drives, the heads hold)."""
-    if commands.wheels is None and not commands.ptz:
+    if commands.wheels is None and not (commands.ptz or commands.carts or commands.tripods):
         return None
     wheels = None if commands.wheels is None else [float(commands.wheels.v_m_s), float(commands.wheels.omega_rad_s)]
     ptz = {name: [float(c.pan_rad), float(c.tilt_rad), None if c.hfov_deg is None else float(c.hfov_deg)]
            for name, c in sorted(commands.ptz.items())}
-    return {"wheels": wheels, "ptz": ptz}
+    encoded: dict[str, Any] = {"wheels": wheels, "ptz": ptz}
+    if commands.carts:
+        encoded["carts"] = {name: [float(c.v_m_s), float(c.omega_rad_s)] for name, c in sorted(commands.carts.items())}
+    if commands.tripods:
+        encoded["tripods"] = {name: [float(c.x_m), float(c.y_m), float(c.z_m), float(c.yaw_rad), float(c.tilt_rad),
+                                     None if c.hfov_deg is None else float(c.hfov_deg)]
+                              for name, c in sorted(commands.tripods.items())}
+    return encoded
 
 
 # -- writing ----------------------------------------------------------------------------------------------------------

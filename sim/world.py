@@ -40,6 +40,8 @@ class WorldConfig:
     sensor_visuals: bool = True
     # The offscreen buffer; None sizes it for the views the sensor suite renders (sim.sensors.offscreen_size_for).
     offscreen_size_px: tuple[int, int] | None = None
+    # Camera carts and tripods (sim/carts.py: MountConfig), added before cameras mount on their sites.
+    mounts: tuple = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -133,6 +135,10 @@ def compose(config: WorldConfig) -> tuple[mjcf.RootElement, WorldNames]:
                 sonar_sites[unit] = f"{robot.model}/rig/{unit}/sonar"
     elif config.rig is not None:
         raise WorldBuildError("a rig needs a robot to carry it")
+    if config.mounts:
+        from rigbench.sim.carts import add_mounts
+
+        add_mounts(root, config.mounts)
     for spec in config.cameras:
         if spec.name in cameras:
             raise WorldBuildError(f"camera name {spec.name!r} is used twice")

@@ -105,33 +105,92 @@ class Placement(Generic[Pose]):
 
 
 # -- the feasible region -------------------------------------------------------------------------------------------
+def _checked_polygons(polygons_xy_m, name: str, *, allow_empty: bool) -> tuple[np.ndarray, ...]:
+    polygons = tuple(np.array(p, dtype=np.float64) for p in polygons_xy_m)
+    if not polygons and not allow_empty:
+        raise RegionError(f"region.{name}: expected at least one polygon, got none (an empty region)")
+    for index, polygon in enumerate(polygons):
+        where = f"region.{name}[{index}]"
+        if polygon.ndim != 2 or polygon.shape[1] != 2 or polygon.shape[0] < 3:
+            raise RegionError(f"{where}: expected an (N >= 3, 2) array of vertices in metres, got shape "
+                              f"{polygon.shape}")
+        if not np.isfinite(polygon).all():
+            raise RegionError(f"{where}: expected finite vertices, got NaN or inf")
+        if cv2.contourArea(polygon.astype(np.float32)) <= 0.0:
+            raise RegionError(f"{where}: the polygon has no area (collinear or repeated vertices)")
+        polygon.setflags(write=False)
+    return polygons
+
+
+def _inside_any(polygons: tuple[np.ndarray, ...], points: np.ndarray, *, boundary: bool) -> np.ndarray:
+    inside = np.zeros(len(points), dtype=bool)
+    for polygon in polygons:
+        contour = polygon.astype(np.float32)
+        side = np.array([cv2.pointPolygonTest(contour, (float(x), float(y)), False) for x, y in points])
+        inside |= side >= 0 if boundary else side > 0
+    return inside
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class FeasibleRegion:
     """Where a camera may stand: the union of simple polygons, each an (N >= 3, 2) array of ground points in world
-    metres (either winding)."""
+    metres (either winding), less the `excluded_xy_m` polygons (furniture, trees: section 4.3's "did not search
+    within walls or furniture"), whose boundaries stay feasible."""
 
     polygons_xy_m: tuple[npt.NDArray[np.float64], ...]
+    excluded_xy_m: tuple[npt.NDArray[np.float64], ...] = ()
 
     def __post_init__(self) -> None:
-        polygons = tuple(np.array(p, dtype=np.float64) for p in self.polygons_xy_m)
-        if not polygons:
-            raise RegionError("region.polygons_xy_m: expected at least one polygon, got none (an empty region)")
-        for index, polygon in enumerate(polygons):
-            where = f"region.polygons_xy_m[{index}]"
-            if polygon.ndim != 2 or polygon.shape[1] != 2 or polygon.shape[0] < 3:
-                raise RegionError(f"{where}: expected an (N >= 3, 2) array of vertices in metres, got shape "
-                                  f"{polygon.shape}")
-            if not np.isfinite(polygon).all():
-                raise RegionError(f"{where}: expected finite vertices, got NaN or inf")
-            if cv2.contourArea(polygon.astype(np.float32)) <= 0.0:
-                raise RegionError(f"{where}: the polygon has no area (collinear or repeated vertices)")
-            polygon.setflags(write=False)
-        object.__setattr__(self, "polygons_xy_m", polygons)
+        object.__setattr__(self, "polygons_xy_m", _checked_polygons(self.polygons_xy_m, "polygons_xy_m",
+                                                                    allow_empty=False))
+        object.__setattr__(self, "excluded_xy_m", _checked_polygons(self.excluded_xy_m, "excluded_xy_m",
+                                                                    allow_empty=True))
 
     @classmethod
     def box(cls, x_min_m: float, y_min_m: float, x_max_m: float, y_max_m: float) -> FeasibleRegion:
         """An axis-aligned rectangle."""
         return cls((np.array([[x_min_m, y_min_m], [x_max_m, y_min_m], [x_max_m, y_max_m], [x_min_m, y_max_m]]),))
+
+    def within(self, convex_xy_m: npt.ArrayLike) -> FeasibleRegion:
+        """The region's part inside a convex polygon (a camera's view of the ground, where a robot can be seen):
+        each polygon clipped by Sutherland-Hodgman, written here since it is a dozen lines; parts left without area
+        are dropped, and a region left empty is refused."""
+        clip = np.asarray(convex_xy_m, np.float64).reshape(-1, 2)
+        if len(clip) < 3 or not np.isfinite(clip).all():
+            raise RegionError("region.within: expected a convex polygon of at least three finite vertices")
+        if cv2.contourArea(clip.astype(np.float32), oriented=True) < 0:
+            clip = clip[::-1]  # counter-clockwise, so that inside is to the left of each edge
+        kept = []
+        for polygon in self.polygons_xy_m:
+            out = [tuple(p) for p in polygon]
+            for a, b in zip(clip, np.roll(clip, -1, axis=0)):
+                edge = b - a
+
+                def inside(p: tuple[float, float]) -> bool:
+                    return edge[0] * (p[1] - a[1]) - edge[1] * (p[0] - a[0]) >= 0.0
+
+                def cross(p: tuple[float, float], q: tuple[float, float]) -> tuple[float, float]:
+                    d = np.subtract(q, p)
+                    t = (edge[0] * (a[1] - p[1]) - edge[1] * (a[0] - p[0])) / (edge[0] * d[1] - edge[1] * d[0])
+                    return (p[0] + t * d[0], p[1] + t * d[1])
+
+                points, out = out, []
+                for i, q in enumerate(points):
+                    p = points[i - 1]
+                    if inside(q):
+                        if not inside(p):
+                            out.append(cross(p, q))
+                        out.append(q)
+                    elif inside(p):
+                        out.append(cross(p, q))
+                if not out:
+                    break
+            if len(out) >= 3 and cv2.contourArea(np.array(out, np.float32)) > 1e-6:
+                kept.append(np.array(out))
+        if not kept:
+            raise RegionError("region: no part of it lies within the view it is clipped to (the overhead camera "
+                              "would not see a mount there)")
+        return FeasibleRegion(tuple(kept), self.excluded_xy_m)
 
     @property
     def bounds_m(self) -> tuple[float, float, float, float]:
@@ -140,13 +199,12 @@ class FeasibleRegion:
         return (*points.min(axis=0).tolist(), *points.max(axis=0).tolist())
 
     def contains(self, xy_m: npt.ArrayLike) -> npt.NDArray[np.bool_]:
-        """(K,) whether each of the (K, 2) points lies inside or on the boundary of some polygon."""
+        """(K,) whether each of the (K, 2) points lies inside or on the boundary of some polygon and strictly inside
+        no excluded one."""
         points = np.asarray(xy_m, dtype=np.float64).reshape(-1, 2)
-        inside = np.zeros(len(points), dtype=bool)
-        for polygon in self.polygons_xy_m:
-            contour = polygon.astype(np.float32)
-            inside |= np.array([cv2.pointPolygonTest(contour, (float(x), float(y)), False) >= 0 for x, y in points],
-                               dtype=bool)
+        inside = _inside_any(self.polygons_xy_m, points, boundary=True)
+        if self.excluded_xy_m and inside.any():
+            inside[inside] &= ~_inside_any(self.excluded_xy_m, points[inside], boundary=False)
         return inside
 
     def grid(self, spacing_m: float) -> npt.NDArray[np.float64]:
@@ -372,6 +430,46 @@ def _space_2d(region: FeasibleRegion, s: np.ndarray, focal_over_width: float, sp
                   (True,), lambda x, y, yaw: _g2d(x, y, yaw, s, focal_over_width))
 
 
+def _space_3d(region: FeasibleRegion, s: np.ndarray, width_px: float, search: Search3D) -> _Space:
+    def kernel(x, y, z, yaw, tilt, focal):
+        return _g3d(x, y, z, yaw, tilt, focal, s, width_px=width_px, path_height_m=search.path_height_m,
+                    delta_rad=search.delta_rad, form=search.form)
+
+    axes = tuple(np.asarray(v, dtype=np.float64) for v in (search.z_m, _yaws(search.yaw_steps), search.tilt_rad,
+                                                           search.focal_px))
+    steps = [search.spacing_m, search.spacing_m]
+    for a in axes:
+        steps.append(float(np.median(np.diff(np.sort(a)))) if len(a) > 1 else 0.0)
+    return _Space(region.grid(search.spacing_m), axes, tuple(steps), (False, True, False, False), kernel)
+
+
+def objective_map(paths: Sequence[PathSegment], region: FeasibleRegion, intrinsics: CameraIntrinsics,
+                  search: Search2D | Search3D, weights: npt.ArrayLike | None = None
+                  ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """The objective over the region, as the paper plots it (Figs. 21, 27): at each grid position of the search,
+    the best V_i = sum_j G_ij w_j over the other parameters (heading; and height, tilt, focal length in 3-D).
+    `weights` are eq. 5's (the cameras placed before; None: eq. 4's ones). Returns the (P, 2) positions and (P,)
+    values."""
+    s = _check_common(paths, 1, intrinsics)
+    if isinstance(search, Search2D):
+        space = _space_2d(region, s, intrinsics.fx_px / intrinsics.width_px, search.spacing_m, search.yaw_steps)
+    else:
+        space = _space_3d(region, s, float(intrinsics.width_px), search)
+    w = np.ones(len(s)) if weights is None else np.asarray(weights, np.float64)
+    shape = tuple(len(a) for a in space.axes)
+    ones = (1,) * len(shape)
+    axes = [a.reshape((1,) + tuple(len(a) if j == k else 1 for j in range(len(shape))))
+            for k, a in enumerate(space.axes)]
+    values = []
+    chunk = max(1, _BLOCK_ELEMENTS // (math.prod(shape) * len(s)))
+    for start in range(0, len(space.positions_xy_m), chunk):
+        block = space.positions_xy_m[start:start + chunk]
+        x, y = (block[:, c].reshape((-1,) + ones) for c in (0, 1))
+        g = np.broadcast_to(space.kernel(x, y, *axes), (len(block), *shape, len(s))).reshape(len(block), -1, len(s))
+        values.append(camera_value(g, w).max(axis=1))
+    return space.positions_xy_m, np.concatenate(values)
+
+
 def place_cameras_2d(paths: Sequence[PathSegment], n_cameras: int, region: FeasibleRegion,
                      intrinsics: CameraIntrinsics, search: Search2D = Search2D()) -> Placement[CameraPose2D]:
     """Section 4: n cameras of the given lens in (X, Y, yaw) inside `region`, one after another by eq. 5."""
@@ -389,18 +487,7 @@ def place_cameras_3d(paths: Sequence[PathSegment], n_cameras: int, region: Feasi
     `intrinsics` gives the image width (w of eq. 2); the focal lengths searched are `search.focal_px`.
     """
     s = _check_common(paths, n_cameras, intrinsics)
-    width_px = float(intrinsics.width_px)
-
-    def kernel(x, y, z, yaw, tilt, focal):
-        return _g3d(x, y, z, yaw, tilt, focal, s, width_px=width_px, path_height_m=search.path_height_m,
-                    delta_rad=search.delta_rad, form=search.form)
-
-    axes = tuple(np.asarray(v, dtype=np.float64) for v in (search.z_m, _yaws(search.yaw_steps), search.tilt_rad,
-                                                           search.focal_px))
-    steps = [search.spacing_m, search.spacing_m]
-    for a in axes:
-        steps.append(float(np.median(np.diff(np.sort(a)))) if len(a) > 1 else 0.0)
-    space = _Space(region.grid(search.spacing_m), axes, tuple(steps), (False, True, False, False), kernel)
+    space = _space_3d(region, s, float(intrinsics.width_px), search)
     params, values, g, evaluations = _place(space, region, n_cameras, len(s), search.refine, search.refine_max_evals)
     poses = tuple(CameraPose3D(*(float(v) for v in p)) for p in params)
     return Placement(poses, tuple(values), total_objective(g), g, evaluations)

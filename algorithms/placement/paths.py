@@ -16,8 +16,10 @@ Decisions:
   slides towards wherever the person lingered.
 - phi points from the path's start S (the earliest point, eq. 7's S) to its end, so it is defined in (-pi, pi],
   not only modulo pi. The observability does not depend on that sign (observability.py).
+- A track is first cut where it jumps (`max_step_m` between consecutive points: a tracker that lost one person
+  and took up another).
 - Splitting (the paper is silent: its paths are single straight walks) uses the Ramer-Douglas-Peucker
-  simplification, cv2.approxPolyDP on the time-ordered points: a track whose points all lie within
+  simplification on the time-ordered points (by index, `_runs`): a track whose points all lie within
   `straightness_tol_m` of the chord between its ends stays one run, otherwise it is cut at its farthest point,
   recursively. A person pacing back and forth yields one run per leg.
 - The error root of the package, `PlacementError`, lives here (paths are the first stage); every message names
@@ -26,6 +28,7 @@ Decisions:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
@@ -55,6 +58,12 @@ class PathParams:
     # 0.5 m (our choice): above a pedestrian's sway and the tracker's noise of a few tens of centimetres, so a
     # straight walk stays one run, and well below a turn's deviation over a path of a few metres.
     straightness_tol_m: float = 0.5
+    # A jump between consecutive points of a track farther than this cuts it (ours): a tracker that lost someone and
+    # took up another person metres away leaves two walks that are not one straight run, whatever the simplification
+    # says of their ends. Not less: a person walking away from a camera above the ghost MOG2 left where they stood
+    # is one blob with it on some frames and not on others, and the foot point jumps by metres along the person's
+    # own line (measured: 3.4 m in placement/two_paths), which a cut would shred into pieces below the minimum.
+    max_step_m: float = 5.0
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.min_length_m) and self.min_length_m > 0):
@@ -64,6 +73,8 @@ class PathParams:
         if not (np.isfinite(self.straightness_tol_m) and self.straightness_tol_m > 0):
             raise PathError(f"straightness_tol_m: expected a positive distance in metres, "
                             f"got {self.straightness_tol_m}")
+        if not (np.isfinite(self.max_step_m) and self.max_step_m > 0):
+            raise PathError(f"max_step_m: expected a positive distance in metres, got {self.max_step_m}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -157,24 +168,46 @@ def fit_path(xy_ground_m: npt.ArrayLike, stamps_s: npt.ArrayLike, params: PathPa
 
 
 def _runs(xy: np.ndarray, tol_m: float) -> list[np.ndarray]:
-    """Split time-ordered points into straight runs; a break point ends one run and starts the next."""
-    vertices = cv2.approxPolyDP(xy.astype(np.float32).reshape(-1, 1, 2), tol_m, False).reshape(-1, 2)
-    # approxPolyDP returns the kept points themselves, in order, not their indices: find each one by scanning
-    # forward from the previous break (the float32 copies compare exactly).
-    xy32 = xy.astype(np.float32)
-    breaks, start = [], 0
-    for vertex in vertices:
-        index = start + int(np.flatnonzero((xy32[start:] == vertex).all(axis=1))[0])
-        breaks.append(index)
-        start = index
+    """Split time-ordered points into straight runs; a break point ends one run and starts the next.
+
+    Ramer-Douglas-Peucker on indices, written here: cv2.approxPolyDP returns the kept points, not their indices,
+    and a track revisits the same coordinates (a person standing, or pacing over pixel-quantised foot points), so
+    finding the points again by value cut tracks short (measured: a 220-point pacing track kept its first 11).
+    The distance is to the chord as a segment, so a walk that turns back along its own line is cut at the turn.
+    """
+    keep = {0, len(xy) - 1}
+    stack = [(0, len(xy) - 1)]
+    while stack:
+        a, b = stack.pop()
+        if b - a < 2:
+            continue
+        p, q = xy[a], xy[b]
+        chord = q - p
+        length2 = float(chord @ chord)
+        inner = xy[a + 1:b]
+        if length2 > 0:
+            t = np.clip((inner - p) @ chord / length2, 0.0, 1.0)
+            d = np.hypot(*(inner - (p + t[:, None] * chord)).T)
+        else:
+            d = np.hypot(*(inner - p).T)
+        k = int(np.argmax(d))
+        if d[k] > tol_m:
+            m = a + 1 + k
+            keep.add(m)
+            stack += [(a, m), (m, b)]
+    breaks = sorted(keep)
     return [xy[a:b + 1] for a, b in zip(breaks[:-1], breaks[1:])]
 
 
 def _track_paths(xy: np.ndarray, params: PathParams) -> list[PathSegment]:
     out = []
-    for run in _runs(xy, params.straightness_tol_m):
-        if run.shape[0] >= params.min_points and (s_j := _fit(run))[3] >= params.min_length_m:
-            out.append(PathSegment(*s_j))
+    cuts = np.flatnonzero(np.hypot(*np.diff(xy, axis=0).T) > params.max_step_m) + 1
+    for piece in np.split(xy, cuts):
+        if piece.shape[0] < max(2, params.min_points):
+            continue
+        for run in _runs(piece, params.straightness_tol_m):
+            if run.shape[0] >= params.min_points and (s_j := _fit(run))[3] >= params.min_length_m:
+                out.append(PathSegment(*s_j))
     return out
 
 
@@ -213,3 +246,56 @@ def paths_from_tracks(tracks: Iterable[tuple[npt.ArrayLike, npt.ArrayLike]],
         raise PathError(f"tracks: none of {count} tracks has a straight run of at least min_length_m="
                         f"{params.min_length_m} m and min_points={params.min_points}")
     return tuple(paths)
+
+
+def merge_paths(paths: Iterable[PathSegment], *, angle_tol_rad: float = math.radians(10.0),
+                offset_tol_m: float = 0.5) -> tuple[PathSegment, ...]:
+    """One path per line walked: paths along the same line (directions within `angle_tol_rad` either way, each
+    one's middle within `offset_tol_m` of the other's line) whose extents overlap or touch become one, the
+    total-least-squares line through their end points weighted by length, spanning their union.
+
+    A person pacing back and forth leaves one run per leg (`paths_from_track`), and eq. 5 weighs every path alike:
+    left apart, ten legs of one person would outweigh another person's single walk ten to one. The paper's paths
+    are one per person and direction of motion (Figs. 19, 26), so they are merged here. The tolerances (ours) are
+    the tracker's ground noise (tens of centimetres) and eq. 3's cosines (cos 10 deg = 0.985). Direction: the
+    merged path keeps the direction of its longest member (observability does not depend on it).
+    """
+    groups: list[list[PathSegment]] = [[p] for p in paths]
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(groups)):
+            for j in range(i + 1, len(groups)):
+                if _same_line(_merge(groups[i]), _merge(groups[j]), angle_tol_rad, offset_tol_m):
+                    groups[i] += groups.pop(j)
+                    merged = True
+                    break
+            if merged:
+                break
+    return tuple(_merge(g) for g in groups)
+
+
+def _same_line(a: PathSegment, b: PathSegment, angle_tol_rad: float, offset_tol_m: float) -> bool:
+    if abs(math.remainder(a.phi_rad - b.phi_rad, math.pi)) > angle_tol_rad:
+        return False
+    for p, q in ((a, b), (b, a)):
+        (dx, dy), (ex, ey) = p.direction_xy, (q.x_m - p.x_m, q.y_m - p.y_m)
+        if abs(dx * ey - dy * ex) > offset_tol_m:
+            return False
+    along = float(np.dot(a.direction_xy, (b.x_m - a.x_m, b.y_m - a.y_m)))
+    return abs(along) <= 0.5 * (a.length_m + b.length_m) + offset_tol_m
+
+
+def _merge(group: list[PathSegment]) -> PathSegment:
+    if len(group) == 1:
+        return group[0]
+    longest = max(group, key=lambda p: p.length_m)
+    ends = np.vstack([np.vstack([p.start_xy_m, p.end_xy_m]) for p in group])
+    weights = np.repeat([p.length_m for p in group], 2)
+    centre = (weights[:, None] * ends).sum(axis=0) / weights.sum()
+    _, _, vt = np.linalg.svd(np.sqrt(weights)[:, None] * (ends - centre), full_matrices=False)
+    direction = vt[0] if np.dot(vt[0], longest.direction_xy) >= 0 else -vt[0]
+    along = (ends - centre) @ direction
+    lo, hi = float(along.min()), float(along.max())
+    mid = centre + 0.5 * (lo + hi) * direction
+    return PathSegment(float(np.arctan2(direction[1], direction[0])), float(mid[0]), float(mid[1]), hi - lo)

@@ -6,7 +6,8 @@ Which saddle is which marker comes from where the installer's nominal camera pos
 a degree moves every prediction by about the same ten or more pixels (more than a distant marker's size), so the
 predictions are first shifted as one: the image's checker saddles are detected, and the shift that puts the most
 predictions onto a saddle wins (a vote over all prediction - saddle differences). Then each marker's saddle is
-refined from its shifted prediction.
+refined from its shifted prediction and from each saddle candidate near it, and the refined point whose
+neighbourhood is most centrally symmetric (a checker's centre) is kept.
 
 Decisions:
 - Saddle candidates: Shi-Tomasi corners (cv2.goodFeaturesToTrack) that pass the ring test below at a radius of a
@@ -58,6 +59,15 @@ class MarkerSearchParams:
     # all; a wrong corner of the same checker is at least half the half size away.
     loo_min_px: float = 1.5
     loo_fraction: float = 0.2
+    # Saddle candidates within this many half sizes of a prediction (shifted or not) are each refined and judged
+    # (ours: the pose error's residual after the common shift reaches twice a marker's size far away; the symmetry
+    # test below, not the distance, tells the checker's centre from other corners, and markers are metres apart).
+    candidate_radius: float = 3.0
+    # Central symmetry: a 2 x 2 checker in its border looks the same turned half a turn about its centre, and any
+    # affine view (a small marker under perspective) keeps that; an edge, a paving joint's corner or one corner of a
+    # square does not. The patch of SYMMETRY_HALF_SIZES half sizes around the point against its half-turn must
+    # correlate at least this much (ours: 0.9 - 1.0 measured at the checkers' centres, below 0.5 beside them).
+    min_symmetry: float = 0.7
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,15 +95,8 @@ def locate_markers(image: npt.NDArray[np.uint8], predicted_px: dict[str, tuple[f
     """
     grey = _grey(image)
     shift, saddles = _common_shift(grey, predicted_px, half_size_px, params)
-    start = {}
-    for name, (u, v) in predicted_px.items():
-        p = np.array([u - 0.5 + shift[0], v - 0.5 + shift[1]])
-        if len(saddles) and np.all(np.isfinite(p)):
-            d = np.hypot(*(saddles - p).T)
-            if d.min() <= 0.75 * half_size_px[name]:  # a saddle on this marker's checker: start there
-                p = saddles[int(np.argmin(d))]
-        start[name] = (float(p[0]) + 0.5, float(p[1]) + 0.5)
-    fixes = {f.name: f for f in _refine(grey, start, half_size_px, (0.0, 0.0), params)}
+    start = {name: (u + shift[0], v + shift[1]) for name, (u, v) in predicted_px.items()}
+    fixes = {f.name: f for f in _refine(grey, start, half_size_px, (0.0, 0.0), params, saddles, predicted_px)}
     while ground_m is not None:
         found = [n for n, f in fixes.items() if f.uv_px is not None]
         missing = [n for n, f in fixes.items() if f.uv_px is None and n in ground_m]
@@ -105,7 +108,7 @@ def locate_markers(image: npt.NDArray[np.uint8], predicted_px: dict[str, tuple[f
             break
         xy = np.array([[*ground_m[n], 1.0] for n in missing]) @ H.T
         again = {n: (float(q[0] / q[2]), float(q[1] / q[2])) for n, q in zip(missing, xy) if q[2] > 0}
-        new = [f for f in _refine(grey, again, half_size_px, (0.0, 0.0), params) if f.uv_px is not None]
+        new = [f for f in _refine(grey, again, half_size_px, (0.0, 0.0), params, saddles) if f.uv_px is not None]
         if not new:
             break
         fixes.update({f.name: f for f in new})
@@ -142,8 +145,25 @@ def _drop_inconsistent(fixes: dict[str, MarkerFix], ground_m: dict[str, tuple[fl
                                               f"({rest[worst]:.1f} of the tolerance without it)")
 
 
+SYMMETRY_HALF_SIZES = 0.8
+
+
+def _symmetry(grey: npt.NDArray[np.uint8], x: float, y: float, half_px: float) -> float:
+    """NCC of the patch around (x, y) (cv2's pixel convention) against itself turned by half a turn."""
+    r = max(2, int(round(SYMMETRY_HALF_SIZES * half_px)))
+    patch = cv2.getRectSubPix(grey, (2 * r + 1, 2 * r + 1), (float(x), float(y))).astype(np.float64)
+    a = patch - patch.mean()
+    b = a[::-1, ::-1]
+    norm = float(np.sqrt((a * a).sum() * (b * b).sum()))
+    return float((a * b).sum() / norm) if norm > 0 else 0.0
+
+
 def _refine(grey: npt.NDArray[np.uint8], predicted_px: dict[str, tuple[float, float]], half_size_px: dict[str, float],
-            shift: tuple[float, float], params: MarkerSearchParams) -> list[MarkerFix]:
+            shift: tuple[float, float], params: MarkerSearchParams,
+            saddles: npt.NDArray[np.float64] | None = None,
+            unshifted_px: dict[str, tuple[float, float]] | None = None) -> list[MarkerFix]:
+    """Each marker's saddle: from its prediction and from every saddle candidate near it or near its unshifted
+    prediction (cv2 convention), the refined point that passes the tests with the most central symmetry."""
     h, w = grey.shape
     fixes: list[MarkerFix] = []
     criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 50, 0.01)
@@ -155,16 +175,38 @@ def _refine(grey: npt.NDArray[np.uint8], predicted_px: dict[str, tuple[float, fl
                 or y + 2 * win >= h:
             fixes.append(MarkerFix(name, None, "predicted outside the image"))
             continue
-        corner = np.array([[[x, y]]], np.float32)
-        cv2.cornerSubPix(grey, corner, (win, win), (-1, -1), criteria)
-        cx, cy = (float(c) for c in corner[0, 0])
-        if np.hypot(cx - x, cy - y) > params.max_shift_fraction * win:
-            fixes.append(MarkerFix(name, None, f"the refinement moved {np.hypot(cx - x, cy - y):.1f} px"))
-            continue
-        if _contrast(grey, cx, cy, win) < params.min_contrast:
-            fixes.append(MarkerFix(name, None, "no checker saddle there (occluded or too little contrast)"))
-            continue
-        fixes.append(MarkerFix(name, (cx + 0.5, cy + 0.5)))
+        starts = [(x, y)]
+        if saddles is not None and len(saddles):
+            centres = [(x, y)]
+            if unshifted_px is not None and name in unshifted_px:
+                centres.append((unshifted_px[name][0] - 0.5, unshifted_px[name][1] - 0.5))
+            d = np.min([np.hypot(saddles[:, 0] - cx, saddles[:, 1] - cy) for cx, cy in centres], axis=0)
+            near = np.argsort(d)[:12]
+            starts += [tuple(saddles[i]) for i in near if d[i] <= params.candidate_radius * half_size_px[name]]
+        best: tuple[float, float, float] | None = None
+        reason = ""
+        for sx, sy in starts:
+            corner = np.array([[[sx, sy]]], np.float32)
+            cv2.cornerSubPix(grey, corner, (win, win), (-1, -1), criteria)
+            cx, cy = (float(c) for c in corner[0, 0])
+            if np.hypot(cx - sx, cy - sy) > params.max_shift_fraction * win:
+                reason = reason or f"the refinement moved {np.hypot(cx - sx, cy - sy):.1f} px"
+                continue
+            if not (2 * win <= cx < w - 2 * win and 2 * win <= cy < h - 2 * win):
+                continue
+            if _contrast(grey, cx, cy, win) < params.min_contrast:
+                reason = "no checker saddle there (occluded or too little contrast)"
+                continue
+            symmetry = _symmetry(grey, cx, cy, half_size_px[name])
+            if symmetry < params.min_symmetry:
+                reason = f"no centrally symmetric checker there (symmetry {symmetry:.2f})"
+                continue
+            if best is None or symmetry > best[2]:
+                best = (cx, cy, symmetry)
+        if best is None:
+            fixes.append(MarkerFix(name, None, reason or "no checker saddle there"))
+        else:
+            fixes.append(MarkerFix(name, (best[0] + 0.5, best[1] + 0.5)))
     return fixes
 
 

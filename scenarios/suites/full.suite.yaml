@@ -102,3 +102,6 @@ runs:
   - scenario: surveillance/courtyard2
   - scenario: ptz/walker
   - scenario: ptz/runner
+  - scenario: placement/two_paths
+  - scenario: placement/changing_paths
+  - scenario: placement/tripods_3d

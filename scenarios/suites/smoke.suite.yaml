@@ -113,3 +113,23 @@ runs:
       - cameras[0].width_px=320
       - cameras[0].height_px=240
       - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: time_on_target, success: ">= 0.9", acceptable: ">= 0.7"}, {metric: centring_error_y_px_mean, success: "<= 8.77", acceptable: "<= 17.54"}]'
+  # Camera placement, the 3-D form: tripods moved by hand after 12 s of tracking, scored for 6 s, the tripods'
+  # cameras at half width.
+  - scenario: placement/tripods_3d
+    set:
+      - duration_s=20
+      - "surveillance.placement.rounds=[{observe_s: [1.0, 13.0], verify_s: [14.0, 20.0]}]"
+      - cameras[1].width_px=360
+      - cameras[1].height_px=240
+      - cameras[2].width_px=360
+      - cameras[2].height_px=240
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: rounds_failed, success: "<= 0"}, {metric: path_recovery_min, success: ">= 1.0"}, {metric: objective_shortfall_max, success: "<= 0.05", acceptable: "<= 0.2"}]'
+  # Camera placement, the 2-D form in a closed loop: one round of placement/changing_paths, the cart driven about
+  # 6 m through the rooftop camera, its camera at half width.
+  - scenario: placement/changing_paths
+    set:
+      - duration_s=48
+      - "surveillance.placement.rounds=[{observe_s: [2.0, 18.0], verify_s: [42.0, 48.0]}]"
+      - cameras[1].width_px=360
+      - cameras[1].height_px=240
+      - 'criteria=[{metric: frames_ratio_min, success: ">= 1.0"}, {metric: rounds_failed, success: "<= 0"}, {metric: path_recovery_min, success: ">= 1.0"}, {metric: arrival_error_m_max, success: "<= 0.1", acceptable: "<= 0.3"}]'

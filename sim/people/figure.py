@@ -356,6 +356,33 @@ def _add_person(root: mjcf.RootElement, config: PersonConfig) -> None:
                 material = _garment_material(root, name, spec, config, colours[spec["colour"]], index)
                 index += 1
             _add_geom(body, name, spec, colours, material)
+        if part == "body" and config.eye_chart:
+            _add_eye_chart(root, body, fig)
+
+
+def chart_geom(person: str, side: str) -> str:
+    """Compiled-model name of one of a person's eye-chart boards, side "left" or "right"."""
+    return f"{body_name(person, 'body')}{SEP}chart_{side}"
+
+
+def _add_eye_chart(root: mjcf.RootElement, body: mjcf.Element, fig: Figure) -> None:
+    """Two boards on the trunk, at the torso's height just outside the swinging arms, their faces towards the
+    sides. Each face of a box shows the whole texture (see the clothing patterns above); a reader tells which way
+    it runs on the face it sees (the far side shows it mirrored)."""
+    from rigbench.sim.people.eye_chart import CHART_HALF_M, chart_image
+
+    if root.asset.find("texture", "eye_chart") is None:
+        ok, png = cv2.imencode(".png", np.ascontiguousarray(chart_image()[..., ::-1]))
+        if not ok:
+            raise PeopleError("could not encode the eye chart's texture")
+        texture = root.asset.add("texture", name="eye_chart", type="2d", file=mjcf.Asset(png.tobytes(), ".png"))
+        root.asset.add("material", name="eye_chart", texture=texture, texuniform="false", rgba=[1, 1, 1, 1])
+    half_u, half_v = CHART_HALF_M
+    offset = fig.shoulder_half_width_m + fig.arm_radius_m + 0.03
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        body.add("geom", name=f"{body.name}{SEP}chart_{side}", type="box", size=[half_u, 0.004, half_v],
+                 pos=[0.0, sign * offset, 0.33 * fig.scale], material="eye_chart", group=0, contype=0,
+                 conaffinity=0)
 
 
 def attach_people(configs: Sequence[PersonConfig]) -> Callable[[mjcf.RootElement], None]:

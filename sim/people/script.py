@@ -290,6 +290,7 @@ class PersonConfig:
     start_s: float = 0.0
     actions: tuple[Action, ...] = ()
     clothing: Clothing = Clothing()
+    eye_chart: bool = False  # carries paper 002's eye chart at each side (sim/people/eye_chart.py)
 
     def __post_init__(self) -> None:
         if not NAME_PATTERN.match(self.name):

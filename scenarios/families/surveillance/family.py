@@ -3,7 +3,9 @@
 Two scorers. `track`: paper 002's low-resolution tracker (MOG2, blobs, a Kalman filter per pedestrian on the ground,
 optimal assignment, Table 1's activities and the operator's alerts) beside a nearest-neighbour baseline, scored
 against the people's truth. `dual_camera`: the same, and the dual camera of section 6 (the wide camera's tracks
-steer a PTZ head), scored on the PTZ images (Table 3). The offline stage calibrates the tracked camera's ground homography from
+steer a PTZ head), scored on the PTZ images (Table 3). `placement`: camera placement of sections 4-5 (the tracks
+give paths, eq. 5 places the cameras of carts or tripods, which move there), scored on the true paths and on the
+placed cameras' frames (Table 2's eye chart). The offline stage calibrates the tracked camera's ground homography from
 the scene's markers (calibration.py) and, for a dual camera, the head against it (ptz_calibration.py), cached.
 Everything heavy is imported when a run needs it.
 """
@@ -13,7 +15,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from rigbench.scenarios.families.base import Family, Host, RecordViews, Scorer, TruthRequest
-from rigbench.scenarios.families.surveillance.metrics import PTZ_METRICS, TRACK_METRICS
+from rigbench.scenarios.families.surveillance.metrics import PLACEMENT_METRICS, PTZ_METRICS, TRACK_METRICS
 from rigbench.scenarios.families.surveillance.task import SECTIONS, validate
 
 if TYPE_CHECKING:
@@ -22,12 +24,20 @@ if TYPE_CHECKING:
 
 
 def _host(ctx: RunContext) -> Host:
+    if ctx.spec.scorer == "placement":
+        from rigbench.scenarios.families.surveillance.placement_host import PlacementHost
+
+        return PlacementHost(ctx)
     from rigbench.scenarios.families.surveillance.host import SurveillanceHost
 
     return SurveillanceHost(ctx)
 
 
 def _scorer(ctx: RunContext) -> Scorer:
+    if ctx.spec.scorer == "placement":
+        from rigbench.scenarios.families.surveillance.placement_scorer import PlacementScorer
+
+        return PlacementScorer(ctx)
     from rigbench.scenarios.families.surveillance.scorer import SurveillanceScorer
 
     return SurveillanceScorer(ctx)
@@ -70,7 +80,7 @@ def _bench_surveillance(frames: int = 150) -> dict:
 
 FAMILY = Family(
     name="surveillance",
-    scorers={"track": TRACK_METRICS, "dual_camera": (*TRACK_METRICS, *PTZ_METRICS)},
+    scorers={"track": TRACK_METRICS, "dual_camera": (*TRACK_METRICS, *PTZ_METRICS), "placement": PLACEMENT_METRICS},
     make_scorer=_scorer,
     sections=SECTIONS,
     validate=validate,
@@ -79,6 +89,7 @@ FAMILY = Family(
     prepare=_prepare,
     make_record_views=_record_views,
     bench={"surveillance": _bench_surveillance},
+    figures=("placement_objective.png",),
     not_replayable="the scorer reads the people's truth (boxes, visible fractions, activities), which stream caches "
                    "do not record",
 )

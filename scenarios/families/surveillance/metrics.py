@@ -72,3 +72,36 @@ PTZ_METRICS: tuple[MetricDef, ...] = (
     MetricDef("handover_latency_s", "higher", "s",
               "mean time from a change of target to the new person centred within a tenth of the image"),
 )
+
+# Camera placement (paper 002 sections 4.3 and 5.4, Table 2), per round, aggregated over rounds (placement_scorer.py).
+PLACEMENT_METRICS: tuple[MetricDef, ...] = (
+    MetricDef("rounds", "both", "1", "placement rounds (observe, place, verify)"),
+    MetricDef("rounds_failed", "higher", "1", "rounds without a placement (no path, an infeasible region) or frames"),
+    MetricDef("paths_estimated", "both", "1", "paths the host fitted to its tracks, mean per round"),
+    MetricDef("path_recovery_min", "lower", "1", "share of the people's true lines an estimated path recovers "
+              "(within 10 deg and 0.5 m), worst round"),
+    MetricDef("path_angle_error_deg_max", "higher", "deg", "largest angle of an estimated path from its true line"),
+    MetricDef("paths_spurious_max", "higher", "1", "estimated paths near no true line (beyond 10 deg or 0.5 m), worst "
+              "round"),
+    MetricDef("path_offset_m_max", "higher", "m", "largest offset of an estimated path's middle from its true line"),
+    MetricDef("objective_initial", "both", "1", "eq. 6's V per true line of the cameras at their initial views"),
+    MetricDef("objective_planned", "lower", "1", "V per true line of the host's planned poses"),
+    MetricDef("objective_final", "lower", "1", "V per true line of the cameras where they got to"),
+    MetricDef("objective_baseline", "both", "1", "V per true line of the installer's baseline (corners, aimed at the "
+              "paths' middle)"),
+    MetricDef("objective_estimated", "both", "1", "V per estimated path, as the host computed it"),
+    MetricDef("objective_shortfall_max", "higher", "1", "V per true line planned minus V where the cameras got to, "
+              "worst round (negative: they got somewhere better)"),
+    MetricDef("arrival_error_m_max", "higher", "m", "largest distance of a mount from its planned place"),
+    MetricDef("arrival_heading_error_deg_max", "higher", "deg", "largest heading error of a mount at its place"),
+    MetricDef("pixels_on_target_initial", "both", "px", "horizontal extent of a person's image track in the camera "
+              "that sees their line best, at the initial views (rendered), mean"),
+    MetricDef("pixels_on_target_final", "lower", "px", "the same at the placed views, mean"),
+    MetricDef("pixels_on_target_ratio_min", "lower", "1", "placed over initial pixels on target, worst person"),
+    MetricDef("chart_readable_initial", "both", "1", "eye-chart characters recognised at the initial view "
+              "(Table 2: 5 and 6 of 35), mean over the people carrying a chart"),
+    MetricDef("chart_readable_final", "lower", "1", "the same at the placed view (Table 2: 15 and 17 of 35)"),
+    MetricDef("chart_gain_min", "lower", "1", "placed minus initial characters, worst person (Table 2: +10, +11)"),
+    MetricDef("chart_characters", "both", "1", "characters on the chart (Table 2: 35)"),
+    MetricDef("placement_ms_max", "higher", "ms", "the longest placement computation of a round"),
+)

@@ -1,7 +1,8 @@
 """The surveillance views of a Rerun recording (paper 002): the tracker's boxes with their ids and activities over
 the tracked camera's image, the tracks on the ground map (the world view) labelled with their activities, and with a
-dual camera the PTZ view beside the wide one with the followed track marked. Imported only when a recording is
-asked for.
+dual camera the PTZ view beside the wide one with the followed track marked; with camera placement the paths, the
+planned and estimated poses of the mounts on the ground map and each round's objective as an image (Figs. 21, 27).
+Imported only when a recording is asked for.
 """
 
 from __future__ import annotations
@@ -30,9 +31,16 @@ class SurveillanceViews:
         self.area = np.asarray(section.area_of_interest_xy_m, np.float64).reshape(-1, 2)
         self._trails: dict[int, list[tuple[float, np.ndarray]]] = {}
         self._static_logged = False
+        self.placement = section.placement
+        self._ctx = ctx
+        self._plans_logged: set[int] = set()
 
     def views(self) -> list[Any]:
         views = [rrb.Spatial2DView(name=f"tracks ({self.camera})", origin=f"/world/cameras/{self.camera}")]
+        if self.placement is not None:
+            views += [rrb.Spatial2DView(name=f"placed ({c})", origin=f"/world/cameras/{c}")
+                      for c in self.placement.cameras]
+            views.append(rrb.Spatial2DView(name="placement objective", origin="/placement/objective"))
         if self.ptz is not None:
             views.append(rrb.Spatial2DView(name=f"PTZ ({self.ptz})", origin=f"/world/cameras/{self.ptz}"))
         return [rrb.Horizontal(*views)]
@@ -64,6 +72,8 @@ class SurveillanceViews:
         rec.log("/world/surveillance/tracks", rr.Points3D(
             np.array([[*t.xy_ground_m, 0.1] for t in tracks]).reshape(-1, 3), colors=colours, labels=labels,
             radii=0.15))
+        if self.placement is not None:
+            self._log_placement(rec, output)
         if self.ptz is not None:
             target = getattr(output, "ptz_target", None)
             followed = [t for t in tracks if t.track_id == target]
@@ -71,3 +81,41 @@ class SurveillanceViews:
                 array=np.array([t.box_xywh_px for t in followed], np.float64).reshape(-1, 4),
                 array_format=rr.Box2DFormat.XYWH, colors=[(255, 255, 255)] * len(followed),
                 labels=["PTZ"] * len(followed), radii=2.0))
+
+    def _log_placement(self, rec: rr.RecordingStream, output: Any) -> None:
+        estimates = getattr(output, "estimates", {}) or {}
+        if estimates:
+            names = sorted(estimates)
+            rec.log("/world/placement/estimates", rr.Points3D(
+                [[estimates[n].x_m, estimates[n].y_m, 0.15] for n in names], labels=names, radii=0.12,
+                colors=[(0, 200, 255)] * len(names)))
+        plan = getattr(output, "plan", None)
+        if plan is None or plan.round_index in self._plans_logged or not plan.paths:
+            return
+        self._plans_logged.add(plan.round_index)
+        rec.log("/world/placement/paths", rr.LineStrips3D(
+            [[[*p.start_xy_m, 0.05], [*p.end_xy_m, 0.05]] for p in plan.paths], radii=0.04,
+            colors=[(255, 255, 255)] * len(plan.paths)))
+        rec.log("/world/placement/planned", rr.Arrows3D(
+            origins=[[p.x_m, p.y_m, p.z_m] for p in plan.poses],
+            vectors=[[np.cos(p.yaw_rad) * np.cos(p.tilt_rad), np.sin(p.yaw_rad) * np.cos(p.tilt_rad),
+                      np.sin(p.tilt_rad)] for p in plan.poses], colors=[(255, 40, 40)] * len(plan.poses)))
+        rec.log("/placement/objective", rr.Image(self._objective_image(plan)))
+
+    def _objective_image(self, plan: Any) -> np.ndarray:
+        """The first camera's objective (eq. 4) over the region's grid, colour-mapped, north up."""
+        from matplotlib import colormaps
+
+        from rigbench.algorithms.placement import objective_map
+        from rigbench.scenarios.families.surveillance.placement_host import placement_search
+        from rigbench.scenarios.families.surveillance.placement_plots import _lattice
+        from rigbench.scenarios.families.surveillance.task import feasible_region
+
+        lens = self._ctx.calibration[self.placement.cameras[0]].intrinsics
+        xy, values = objective_map(plan.paths, feasible_region(self.placement), lens,
+                                   placement_search(self.placement, lens))
+        grid, _ = _lattice(xy, values)
+        top = np.nanmax(grid) if np.isfinite(grid).any() else 1.0
+        rgb = colormaps["viridis"](np.nan_to_num(grid / max(top, 1e-12)))[..., :3]
+        rgb[~np.isfinite(grid)] = 0.0
+        return (255 * rgb[::-1]).astype(np.uint8)

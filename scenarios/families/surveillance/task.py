@@ -13,11 +13,13 @@ Light on purpose (pydantic only): the loader validates with it before anything i
   one camera's image-to-ground matrix directly (a user's own calibration).
 - `ptz`: the dual camera (section 6): the PTZ camera the first fixed camera steers.
 - `tracker`: overrides of the tracker's parameters (algorithms/tracking/pipeline.py).
+- `placement`: camera placement (sections 4-5): the first camera's tracks give the paths, and the cameras on the
+  world's carts or tripods are placed to observe them, in rounds (a round observes, places, and is verified).
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -39,6 +41,27 @@ class PtzSpec(_Strict):
                                     "the paper aims at the current position)")
 
 
+class RoundSpec(_Strict):
+    observe_s: tuple[Float, Float] = Field(description="the window whose tracks give this round's paths")
+    verify_s: tuple[Float, Float] = Field(description="the window the placed cameras are scored in")
+
+
+class PlacementSpec(_Strict):
+    mounts: tuple[str, ...] = Field(min_length=1, max_length=8, description="world.mounts to place, in order")
+    cameras: tuple[str, ...] = Field(min_length=1, max_length=8, description="the camera on each mount")
+    form: Literal["2d", "3d"] = Field("2d", description="section 4's (x, y, yaw) or section 5's (+ z, tilt)")
+    region_xy_m: tuple[tuple[tuple[Coord, Coord], ...], ...] = Field(
+        min_length=1, max_length=16, description="where a mount may stand: polygons on the ground, metres")
+    exclude_xy_m: tuple[tuple[tuple[Coord, Coord], ...], ...] = Field(
+        (), max_length=64, description="polygons inside the region where no mount may stand (furniture, trees)")
+    rounds: tuple[RoundSpec, ...] = Field(min_length=1, max_length=4)
+    min_path_length_m: Float = Field(2.0, gt=0, le=100, description="shorter straight runs are dropped (5.4)")
+    heights_m: tuple[Float, ...] = Field((1.4, 1.5, 1.6), min_length=1, max_length=16,
+                                         description="3-D form: the tripods' heights (5.4: 1.4 to 1.6 m)")
+    delta_deg: Float = Field(0.0, ge=0, le=90, description="3-D form: section 5.3's delta (0: side view)")
+    path_height_m: Float = Field(1.0, ge=0, le=3, description="3-D form: the paths' height (5.4: 1 m)")
+
+
 class SurveillanceSpec(_Strict):
     cameras: tuple[str, ...] = Field(min_length=1, max_length=8)
     area_of_interest_xy_m: tuple[tuple[Coord, Coord], ...] = Field((), max_length=64)
@@ -49,6 +72,7 @@ class SurveillanceSpec(_Strict):
     homography: tuple[tuple[Float, Float, Float], tuple[Float, Float, Float], tuple[Float, Float, Float]] | None = \
         Field(None, description="image (px) to ground (m) of the first camera, instead of the markers")
     ptz: PtzSpec | None = None
+    placement: PlacementSpec | None = None
     tracker: dict[str, Any] = Field(default_factory=dict)
 
 
@@ -102,6 +126,11 @@ def validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
     if (section.ptz is not None) != (spec.scorer == "dual_camera"):
         raise ScenarioError(file, "surveillance.ptz", "the dual camera (a `ptz:` section) is scored by "
                             "`scorer: dual_camera`, and that scorer needs one")
+    if (section.placement is not None) != (spec.scorer == "placement"):
+        raise ScenarioError(file, "surveillance.placement", "camera placement (a `placement:` section) is scored by "
+                            "`scorer: placement`, and that scorer needs one")
+    if section.placement is not None:
+        _check_placement(spec, file, section.placement, cameras)
     if section.ptz is not None:
         cam = cameras.get(section.ptz.camera)
         if cam is None or cam.preset != "ptz_vcc50i":
@@ -130,3 +159,54 @@ def _check_tracker(file: str, given: dict[str, Any]) -> None:
                                     f"of {', '.join(sorted(names))}")
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ScenarioError(file, f"surveillance.tracker.{stage}.{key}", f"expected a number, got {value!r}")
+
+
+def _check_placement(spec: ScenarioSpec, file: str, placement: PlacementSpec, cameras: dict[str, Any]) -> None:
+    from rigbench.algorithms.placement import RegionError
+
+    where = "surveillance.placement"
+    mounts = {m.name: m for m in spec.world.mounts}
+    if len(placement.cameras) != len(placement.mounts):
+        raise ScenarioError(file, f"{where}.cameras", f"expected one camera per mount ({len(placement.mounts)}), "
+                            f"got {len(placement.cameras)}")
+    kinds = set()
+    for i, (mount, camera) in enumerate(zip(placement.mounts, placement.cameras)):
+        m = mounts.get(mount)
+        if m is None:
+            raise ScenarioError(file, f"{where}.mounts[{i}]", f"no mount {mount!r} among world.mounts "
+                                f"({', '.join(mounts) or 'none'})")
+        kinds.add(m.kind)
+        site = f"{mount}_mast" if m.kind == "cart" else f"{mount}_head"
+        cam = cameras.get(camera)
+        if cam is None or cam.mount != site or cam.preset is not None:
+            raise ScenarioError(file, f"{where}.cameras[{i}]", f"expected a camera given in full with mount: {site} "
+                                f"among `cameras:`, got {camera!r}")
+    if len(set(placement.mounts)) != len(placement.mounts):
+        raise ScenarioError(file, f"{where}.mounts", "a mount is listed twice")
+    if len(kinds) > 1:
+        raise ScenarioError(file, f"{where}.mounts", "expected carts only or tripods only")
+    if placement.form == "3d" and kinds != {"tripod"}:
+        raise ScenarioError(file, f"{where}.form", "the 3-D form places tripods (height and tilt); carts keep "
+                            "their mast's height: use form 2d")
+    try:
+        # The search's candidates: a region whose every grid point is excluded has nowhere to put a camera.
+        feasible_region(placement).grid(0.5 if placement.form == "3d" else 0.25)
+    except RegionError as e:
+        field = "exclude_xy_m" if "excluded_xy_m" in str(e) else "region_xy_m"
+        raise ScenarioError(file, f"{where}.{field}", str(e).split(": ", 1)[-1]) from None
+    end = 0.0
+    for i, r in enumerate(placement.rounds):
+        (o0, o1), (v0, v1) = r.observe_s, r.verify_s
+        if not (end <= o0 < o1 < v0 < v1 <= spec.duration_s):
+            raise ScenarioError(file, f"{where}.rounds[{i}]", f"expected the previous round's end ({end:g} s) <= "
+                                f"observe start < observe end < verify start < verify end <= duration_s "
+                                f"({spec.duration_s:g} s), got observe {list(r.observe_s)}, verify {list(r.verify_s)}")
+        end = v1
+
+
+def feasible_region(placement: PlacementSpec):
+    """The section's region as algorithms/placement's FeasibleRegion."""
+    from rigbench.algorithms.placement import FeasibleRegion
+
+    return FeasibleRegion(tuple(np.asarray(p, np.float64) for p in placement.region_xy_m),
+                          tuple(np.asarray(p, np.float64) for p in placement.exclude_xy_m))
