@@ -162,6 +162,9 @@ class GoToParams:
     # Drive only while the goal is within 30 deg of the heading; beyond 60 deg turn on the spot again.
     drive_cone_rad: float = math.radians(30.0)
     replan_cone_rad: float = math.radians(60.0)
+    # Once arrived, turn again only beyond 10 deg: a heading estimated from a marker of a few pixels wanders by about
+    # 5 deg (measured, after the host's blend), and a cart that answers every wander never stands still.
+    rearm_heading_rad: float = math.radians(10.0)
 
 
 class GoToPose:
@@ -188,7 +191,7 @@ class GoToPose:
             self.phase = Phase.TURN_TO_GOAL
         if self.phase == Phase.TURN_TO_HEADING and abs(heading_error) <= p.heading_tol_rad:
             self.phase = Phase.ARRIVED
-        elif self.phase == Phase.ARRIVED and abs(heading_error) > 2 * p.heading_tol_rad:
+        elif self.phase == Phase.ARRIVED and abs(heading_error) > p.rearm_heading_rad:
             self.phase = Phase.TURN_TO_HEADING
 
         def turn(error: float) -> float:

@@ -11,7 +11,8 @@ Per round of `surveillance.placement`:
   farthest apart, each looking at the middle of the estimated paths (what one would do without the method);
 - arrival: each mount's true pose in the verify window, once it has stood still for SETTLED_S, against its
   planned pose; only frames from then on are the placed views;
-- on the rendered frames, per person and the camera that sees their true line best once placed: the pixels on
+- on the rendered frames, per person and the camera placed for their line (the planned camera that best observes
+  the estimated path nearest it, by the host's own objective): the pixels on
   target (the horizontal extent of the person's box centre in that camera over the window, frames where at least
   MIN_VISIBLE of them shows), and the eye chart's characters recognised (eye_chart_reader.py: the best frame of the
   window, as Fig. 29 crops the best view), at the initial views (observe window) and at the placed ones (verify).
@@ -83,7 +84,6 @@ def camera_params(T_world_camera: np.ndarray, focal_px: float) -> np.ndarray:
 
 class PlacementScorer:
     def __init__(self, ctx: RunContext) -> None:
-        self.ctx = ctx
         section = ctx.spec.surveillance
         self.placement = section.placement
         self.cameras = self.placement.cameras
@@ -95,7 +95,6 @@ class PlacementScorer:
         self._camera_ids = {c: ctx.world.camera_id(c) for c in self.cameras}
         self.charts = {p.name: [model.geom(chart_geom(p.name, side)).id for side in ("left", "right")]
                        for p in ctx.spec.people.persons if p.eye_chart}
-        self.people = [p.name for p in ctx.spec.people.persons]
         self._region_within: np.ndarray | None = None  # the overhead camera's view the host clipped the region to
 
     def _phase(self, t: float) -> tuple[int, str] | None:
@@ -270,11 +269,9 @@ class PlacementScorer:
         for p in plan.paths:
             best = None
             for n, line in lines.items():
-                angle = math.degrees(abs(math.remainder(p.phi_rad - line.phi_rad, math.pi)))
-                (dx, dy), (ex, ey) = line.direction_xy, (p.x_m - line.x_m, p.y_m - line.y_m)
-                offset = abs(dx * ey - dy * ex)  # the estimated middle's distance from the true line
-                if best is None or angle / RECOVERED_DEG + offset / RECOVERED_M < best[0]:
-                    best = (angle / RECOVERED_DEG + offset / RECOVERED_M, n, angle, offset)
+                angle, offset = _angle_offset(p, line)
+                if best is None or _match_cost(p, line) < best[0]:
+                    best = (_match_cost(p, line), n, angle, offset)
             angles.append(best[2])
             offsets.append(best[3])
             if best[2] <= RECOVERED_DEG and best[3] <= RECOVERED_M:
@@ -290,11 +287,15 @@ class PlacementScorer:
         out["arrival_m"] = [float(np.hypot(*(arrival[i, :2] - planned[i, :2]))) for i in range(len(planned))]
         out["arrival_deg"] = [math.degrees(abs(math.remainder(arrival[i, 3] - planned[i, 3], 2 * math.pi)))
                               for i in range(len(planned))]
-        # Per person: the camera that sees their line best once placed; its views before and after.
-        g_final = self._g(final, s)
+        # Per person: the camera placed for their line (Table 2's "view of path j"): the one whose planned pose
+        # observes best the estimated path nearest their true line, by the host's own objective. Not G on the true
+        # line: eq. 3's optimum sits on its cliff at d = d0, where the true line's G can be 0 for the very camera
+        # placed for it (the estimated path a few per cent shorter).
+        g_planned = self._g(planned, paths_array(plan.paths))
         charts, gains, pixels_i, pixels_f, ratios, per_person = [], [], [], [], [], {}
         for j, n in enumerate(names):
-            camera = self.cameras[int(np.argmax(g_final[:, j]))]
+            nearest = min(range(len(plan.paths)), key=lambda k: _match_cost(plan.paths[k], lines[n]))
+            camera = self.cameras[int(np.argmax(g_planned[:, nearest]))]
             before = r.views.get(("initial", n, camera), _View())
             after = r.views.get(("final", n, camera), _View())
             per_person[n] = {"camera": camera, "chart_initial": before.chart, "chart_final": after.chart,
@@ -321,6 +322,18 @@ class PlacementScorer:
                      objective={k: out[k] for k in ("objective_initial", "objective_planned", "objective_final",
                                                     "objective_baseline")})
         return out
+
+
+def _angle_offset(p: PathSegment, line: PathSegment) -> tuple[float, float]:
+    """Degrees between the directions (either way), and metres from the estimated middle to the true line."""
+    angle = math.degrees(abs(math.remainder(p.phi_rad - line.phi_rad, math.pi)))
+    (dx, dy), (ex, ey) = line.direction_xy, (p.x_m - line.x_m, p.y_m - line.y_m)
+    return angle, abs(dx * ey - dy * ex)
+
+
+def _match_cost(p: PathSegment, line: PathSegment) -> float:
+    angle, offset = _angle_offset(p, line)
+    return angle / RECOVERED_DEG + offset / RECOVERED_M
 
 
 def _path_dict(p: PathSegment) -> dict:

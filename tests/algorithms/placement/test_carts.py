@@ -107,3 +107,14 @@ def test_a_track_that_jumps_to_another_person_is_cut_there() -> None:
     paths = paths_from_track(np.vstack([first, second]), t)
     # one straight run by its ends (13 m); two walks of 4 m by its steps
     assert len(paths) == 2 and all(3.9 < p.length_m < 4.1 for p in paths)
+
+
+def test_an_arrived_robot_stays_put_under_heading_noise() -> None:
+    goal = Pose2D(0.0, 0.0, 0.0)
+    driver = GoToPose(goal)
+    rng = np.random.default_rng(0)
+    assert driver.step(Pose2D(0.0, 0.0, math.radians(1.0))) == driver.step(Pose2D(0.0, 0.0, math.radians(1.0)))
+    assert driver.arrived
+    for _ in range(200):  # the estimate wanders by 5 deg; the robot is where it should be
+        command = driver.step(Pose2D(0.01, -0.01, math.radians(5.0) * rng.standard_normal() / 2))
+        assert driver.arrived and command.v_m_s == 0.0 and command.omega_rad_s == 0.0
