@@ -71,6 +71,15 @@ class WorldSpec(_Strict):
     lighting: tuple[LightStepSpec, ...] = Field((), max_length=100, description="sudden light changes during the run")
     mounts: tuple[MountSpec, ...] = Field((), max_length=16, description="camera carts and tripods")
 
+    @field_validator("mounts")
+    @classmethod
+    def _unique_mounts(cls, value: tuple[MountSpec, ...]) -> tuple[MountSpec, ...]:
+        names = [m.name for m in value]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"mount names must be unique; used more than once: {twice}")
+        return value
+
     @field_validator("scene")
     @classmethod
     def _scene_inside_scenes(cls, value: str) -> str:

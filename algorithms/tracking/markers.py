@@ -180,7 +180,7 @@ def _refine(grey: npt.NDArray[np.uint8], predicted_px: dict[str, tuple[float, fl
             centres = [(x, y)]
             if unshifted_px is not None and name in unshifted_px:
                 centres.append((unshifted_px[name][0] - 0.5, unshifted_px[name][1] - 0.5))
-            d = np.min([np.hypot(saddles[:, 0] - cx, saddles[:, 1] - cy) for cx, cy in centres], axis=0)
+            d = np.min([np.hypot(saddles[:, 0] - px, saddles[:, 1] - py) for px, py in centres], axis=0)
             near = np.argsort(d)[:12]
             starts += [tuple(saddles[i]) for i in near if d[i] <= params.candidate_radius * half_size_px[name]]
         best: tuple[float, float, float] | None = None

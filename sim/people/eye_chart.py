@@ -25,6 +25,7 @@ ROW_COUNTS = (1, 2, 3, 4, 5, 6, 7, 7)
 # by 0.1 log units, 0.79); at the bottom a 12 mm letter is 3 px tall 4 m from a 720 px camera of 60 deg.
 ROW_HEIGHTS_M = (0.090, 0.068, 0.051, 0.038, 0.029, 0.022, 0.016, 0.012)
 CHART_HALF_M = (0.20, 0.22)  # half width, half height of the board's face: 0.40 x 0.44 m
+BOARD_HALF_THICKNESS_M = 0.004  # an 8 mm board
 TEXELS_PER_M = 2048  # 819 x 901 px: the smallest letter's stroke (1/5 of its height, 2.4 mm) spans 5 texels
 LAYOUT_SEED = 20_080_52  # the chart's fixed letters (one draw)
 FONT = cv2.FONT_HERSHEY_SIMPLEX

@@ -369,7 +369,7 @@ def _add_eye_chart(root: mjcf.RootElement, body: mjcf.Element, fig: Figure) -> N
     """Two boards on the trunk, at the torso's height just outside the swinging arms, their faces towards the
     sides. Each face of a box shows the whole texture (see the clothing patterns above); a reader tells which way
     it runs on the face it sees (the far side shows it mirrored)."""
-    from rigbench.sim.people.eye_chart import CHART_HALF_M, chart_image
+    from rigbench.sim.people.eye_chart import BOARD_HALF_THICKNESS_M, CHART_HALF_M, chart_image
 
     if root.asset.find("texture", "eye_chart") is None:
         ok, png = cv2.imencode(".png", np.ascontiguousarray(chart_image()[..., ::-1]))
@@ -380,9 +380,9 @@ def _add_eye_chart(root: mjcf.RootElement, body: mjcf.Element, fig: Figure) -> N
     half_u, half_v = CHART_HALF_M
     offset = fig.shoulder_half_width_m + fig.arm_radius_m + 0.03
     for side, sign in (("left", 1.0), ("right", -1.0)):
-        body.add("geom", name=f"{body.name}{SEP}chart_{side}", type="box", size=[half_u, 0.004, half_v],
-                 pos=[0.0, sign * offset, 0.33 * fig.scale], material="eye_chart", group=0, contype=0,
-                 conaffinity=0)
+        body.add("geom", name=f"{body.name}{SEP}chart_{side}", type="box",
+                 size=[half_u, BOARD_HALF_THICKNESS_M, half_v], pos=[0.0, sign * offset, 0.33 * fig.scale],
+                 material="eye_chart", group=0, contype=0, conaffinity=0)
 
 
 def attach_people(configs: Sequence[PersonConfig]) -> Callable[[mjcf.RootElement], None]:

@@ -22,7 +22,8 @@ import numpy as np
 import numpy.typing as npt
 
 from rigbench.algorithms.types import CameraIntrinsics
-from rigbench.sim.people.eye_chart import CELL_SCALE, CHART_HALF_M, SLOAN_LETTERS, layout, letter_template
+from rigbench.sim.people.eye_chart import (BOARD_HALF_THICKNESS_M, CELL_SCALE, CHART_HALF_M, SLOAN_LETTERS, layout,
+                                           letter_template)
 
 CELL_PX = 24  # the letters' templates: 5 strokes of about 4.8 px, well resolved
 # Ours, measured on renders of the chart 2 m from a 640 x 480 camera of 60 deg: a letter's cell against its own
@@ -30,7 +31,6 @@ CELL_PX = 24  # the letters' templates: 5 strokes of about 4.8 px, well resolved
 # 3 px or less correlates about equally (within 0.01) with half the alphabet.
 MIN_NCC = 0.5
 MIN_MARGIN = 0.02
-BOARD_HALF_THICKNESS_M = 0.004  # sim/people/figure.py's board
 
 
 def _templates() -> npt.NDArray[np.float32]:

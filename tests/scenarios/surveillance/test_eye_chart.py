@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from rigbench.algorithms.types import CameraIntrinsics
-from rigbench.scenarios.families.surveillance.eye_chart_reader import BOARD_HALF_THICKNESS_M, read_chart
-from rigbench.sim.people.eye_chart import CHART_HALF_M, chart_image, layout
+from rigbench.scenarios.families.surveillance.eye_chart_reader import read_chart
+from rigbench.sim.people.eye_chart import BOARD_HALF_THICKNESS_M, CHART_HALF_M, chart_image, layout
 
 LENS = CameraIntrinsics(720, 480, 620.0, 620.0, 360.0, 240.0)
 # The board's frame in the OpenCV camera frame: x along the face's width (image right), y through the board

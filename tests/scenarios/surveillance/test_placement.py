@@ -38,6 +38,7 @@ from rigbench.scenarios.runner import run
     ("placement/two_paths", ["surveillance.placement.min_path_length_m=0"],
      "surveillance.placement.min_path_length_m", "greater than 0"),
     ("placement/two_paths", ["scorer=track", "criteria=[]"], "surveillance.placement", "scorer: placement"),
+    ("placement/two_paths", ["world.mounts[1].name=cart_a"], "world.mounts", "unique"),
     ("surveillance/courtyard1", ["scorer=placement", "criteria=[]"], "surveillance.placement", "needs one"),
 ])
 def test_bad_placement_files_name_the_field(scenario: str, overrides: list[str], field: str, words: str) -> None:
