@@ -162,7 +162,7 @@ def _check_tracker(file: str, given: dict[str, Any]) -> None:
 
 
 def _check_placement(spec: ScenarioSpec, file: str, placement: PlacementSpec, cameras: dict[str, Any]) -> None:
-    from rigbench.algorithms.placement import RegionError
+    from rigbench.algorithms.placement import RegionError, Search2D, Search3D
 
     where = "surveillance.placement"
     mounts = {m.name: m for m in spec.world.mounts}
@@ -190,7 +190,8 @@ def _check_placement(spec: ScenarioSpec, file: str, placement: PlacementSpec, ca
                             "their mast's height: use form 2d")
     try:
         # The search's candidates: a region whose every grid point is excluded has nowhere to put a camera.
-        feasible_region(placement).grid(0.5 if placement.form == "3d" else 0.25)
+        spacing_m = Search2D().spacing_m if placement.form == "2d" else Search3D(focal_px=(1.0,)).spacing_m
+        feasible_region(placement).grid(spacing_m)
     except RegionError as e:
         field = "exclude_xy_m" if "excluded_xy_m" in str(e) else "region_xy_m"
         raise ScenarioError(file, f"{where}.{field}", str(e).split(": ", 1)[-1]) from None
