@@ -16,6 +16,7 @@ camera's pose: the measure Table 2 makes of the placement.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import cache
 
 import cv2
 import numpy as np
@@ -33,10 +34,14 @@ MIN_NCC = 0.5
 MIN_MARGIN = 0.02
 
 
+@cache
 def _templates() -> npt.NDArray[np.float32]:
+    """(10, CELL_PX, CELL_PX) the letters' templates, zero-mean and of unit norm (made once)."""
     t = np.stack([letter_template(letter, CELL_PX) for letter in SLOAN_LETTERS]).astype(np.float32)
     t = t - t.mean(axis=(1, 2), keepdims=True)
-    return t / np.linalg.norm(t.reshape(len(t), -1), axis=1)[:, None, None]
+    t = t / np.linalg.norm(t.reshape(len(t), -1), axis=1)[:, None, None]
+    t.setflags(write=False)
+    return t
 
 
 def _project(K: np.ndarray, T_camera_world: np.ndarray, points_w: np.ndarray) -> np.ndarray | None:

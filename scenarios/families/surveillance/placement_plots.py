@@ -22,7 +22,9 @@ POSES = (("initial", "0.6", "initial"), ("planned", "red", "planned"), ("reached
          ("baseline", "gold", "baseline"))
 
 
-def _lattice(xy: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, list[float]]:
+def lattice_grid(xy: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, list[float]]:
+    """The values at lattice positions (P, 2) as a (rows = y, columns = x) grid, NaN where no position is, and its
+    extent [x0, x1, y0, y1] for imshow."""
     xs, ys = np.unique(np.round(xy[:, 0], 6)), np.unique(np.round(xy[:, 1], 6))
     grid = np.full((len(ys), len(xs)), np.nan)
     grid[np.searchsorted(ys, np.round(xy[:, 1], 6)), np.searchsorted(xs, np.round(xy[:, 0], 6))] = values
@@ -51,7 +53,7 @@ def plot_rounds(path: Path, rounds: Sequence[dict], region: FeasibleRegion, lens
             before = g_of(planned[:i], r["estimated"]) if i else np.zeros((0, len(r["estimated"])))
             xy, values = objective_map(r["estimated"], region, lens, search,
                                        coverage_weights(before, len(r["estimated"])))
-            grid, extent = _lattice(xy, values)
+            grid, extent = lattice_grid(xy, values)
             image = ax.imshow(grid, origin="lower", extent=extent, cmap="viridis", interpolation="nearest")
             fig.colorbar(image, ax=ax, shrink=0.8, label="best V_i over the heading")
             _draw_paths(ax, r["true"], "limegreen", 4.0)

@@ -108,13 +108,13 @@ class SurveillanceViews:
 
         from rigbench.algorithms.placement import objective_map
         from rigbench.scenarios.families.surveillance.placement_host import placement_search
-        from rigbench.scenarios.families.surveillance.placement_plots import _lattice
+        from rigbench.scenarios.families.surveillance.placement_plots import lattice_grid
         from rigbench.scenarios.families.surveillance.task import feasible_region
 
         lens = self._ctx.calibration[self.placement.cameras[0]].intrinsics
         xy, values = objective_map(plan.paths, feasible_region(self.placement), lens,
                                    placement_search(self.placement, lens))
-        grid, _ = _lattice(xy, values)
+        grid, _ = lattice_grid(xy, values)
         top = np.nanmax(grid) if np.isfinite(grid).any() else 1.0
         rgb = colormaps["viridis"](np.nan_to_num(grid / max(top, 1e-12)))[..., :3]
         rgb[~np.isfinite(grid)] = 0.0
