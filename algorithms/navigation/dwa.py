@@ -11,15 +11,17 @@ One call (`DynamicWindow.plan`):
    the velocities from which it can still stop at the goal (Fox's admissibility applied to the goal point).
 2. A grid of samples of the window; each sample's circular arc (Fox's constant-velocity curvatures), sampled by
    arc length out to the length of the fastest arc over the horizon (`max_v_m_s * horizon_s`).
-3. An arc whose disc (robot radius + margin) touches an obstacle point within the stretch the robot covers over
-   the horizon (`v * horizon_s`) is rejected. The horizon is at least the stopping time from full speed (checked
-   in DwaParams), so a stretch free for the horizon holds the braking distance: the kept arcs lie inside Fox's
-   admissible velocities V_a (those that can stop before the nearest obstacle on their arc).
+3. Each candidate's motion over the horizon (a turn in place too) is checked with the robot's body (`Footprint`,
+   a rectangle about the axle: its rear corners reach 0.345 m, beyond any disc that fits the 0.88 m passages), and
+   rejected when the body comes within `margin_m` of an obstacle point. The horizon is at least the stopping time
+   from full speed (checked in DwaParams), so a motion free for the horizon holds the braking distance: the kept
+   arcs lie inside Fox's admissible velocities V_a (those that can stop before the nearest obstacle on their arc).
 4. The objective on the kept arcs, each term normalised to [0, 1] as Fox et al. do:
    heading = 1 - |theta| / pi with theta the target's bearing from the pose the arc reaches after half the
    distance to the target (at most the horizon; see Decisions); dist = the free arc length before the first
    obstacle on the curvature (Fox's "distance to the closest obstacle on the curvature"; "a large constant" when
-   there is none), over the sampled length; velocity = v / max_v.
+   there is none), over the sampled length, for a band as wide as the body; velocity = v / max_v; and, ours, room
+   to turn = the nearest obstacle point to the axle over the horizon, up to the circumscribed radius plus the margin.
 5. The best kept arc's velocities are the command; with none kept, or at the goal, the command is full braking.
 
 Decisions (where Fox et al. or paper 004 leave it open):
@@ -29,12 +31,21 @@ Decisions (where Fox et al. or paper 004 leave it open):
   the arcs are told apart, an arc aimed at the target scores 1, and the pose never passes the target.
 - dist belongs to the curvature, not to the speed: a closest approach over a time horizon instead would make
   any motion towards anything in view score worse than standing still, and the robot would freeze in front of a
-  doorway. Pure rotations have no curvature to meet an obstacle on and score the full dist, as in Fox et al.
+  doorway. dist only ranks the admissible arcs, so it keeps the cheap band of the body's width along the
+  curvature; the arcs' safety is step 3's.
+- A turn in place sweeps the body about the axle. Fox et al.'s disc robot could always turn; this one cannot beside
+  a desk leg, so the turn is checked like an arc and earns no dist (see the note in `plan`).
+- Room to turn (not in Fox et al.): the rectangle lets the robot skim a wall with its side 5 cm off, where the old
+  disc kept it 12 cm off; skimming the wall into a doorway it then overshot, and could turn neither way (the front
+  corner into the wall ahead, the rear one into the wall beside it). Arcs that keep the axle farther from obstacle
+  points, up to where a turn in place is free, score higher; like the other terms it only ranks admissible arcs.
 - Fox smooths the objective over velocity space; the window here spans two acceleration steps of one 50 ms period
   (0.03 m/s x 10 deg/s), too narrow for smoothing to change the choice, so it is left out.
 - Forward motion only (v >= 0): the floor camera looks ahead, so only the space ahead is mapped fresh.
-- A robot already inside the margin of an obstacle (map noise) may take arcs that get no closer to it, so it can
-  turn and drive out instead of freezing.
+- A robot already inside the margin of an obstacle (map noise, or pressed against one) may take arcs that get no
+  closer to it, so it can turn and drive out instead of freezing.
+- Samples in time along each motion: the body's farthest point moves at most `path_step_m` between two, so between
+  samples the body can come that much nearer an obstacle than both show, which the margin covers.
 """
 
 from __future__ import annotations
@@ -46,6 +57,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial import cKDTree
 
+from rigbench.algorithms.navigation.footprint import Footprint, contact_gap_m
 from rigbench.algorithms.slam.types import SlamInputError
 from rigbench.algorithms.types import Pose2D, WheelCommand
 
@@ -59,14 +71,18 @@ class DwaParams:
     max_accel_m_s2: float = 0.3  # sim/robot_spec.py's Pioneer 3-DX
     max_yaw_accel_rad_s2: float = math.radians(100.0)  # sim/robot_spec.py's Pioneer 3-DX
     control_period_s: float = 0.05  # the host's control tick (20 Hz)
-    # Pioneer 3-DX as a circle about its wheel axle (see PlannerParams) plus a margin for boundary noise: chosen.
-    robot_radius_m: float = 0.26
-    margin_m: float = 0.05
+    # The body about the wheel axle (the host passes the robot's, sim/robot_spec.py) and the gap it keeps from
+    # obstacle points: the boundaries' scatter (a few cm) plus the drift of the pose against the keyframes the
+    # medium map was fused from (up to 6 m of travel; the wheels' scale errors turn the heading by about 0.4 deg per
+    # metre in the nav scenarios). With 5 cm the body's side grazed a chair base in the smoke nav/goal_pairs (seed 0,
+    # the pose 13 cm off the truth by then): chosen, 10 cm (a 0.88 m passage leaves the 0.38 m body 0.25 m a side).
+    footprint: Footprint = Footprint()
+    margin_m: float = 0.10
     # Arcs are simulated this long: at least the stopping time from full speed (0.5 / 0.3 = 1.7 s), see step 3.
     horizon_s: float = 2.0
     rollout_step_s: float = 0.1  # time step of the returned arcs (for a viewer): 5 cm at full speed: chosen
-    # Arc-length step of the collision check: between two samples the disc comes at most step / 2 nearer to an
-    # obstacle than both show (1 mm on straight arcs, r - sqrt(r^2 - (step / 2)^2)); the margin covers it: chosen.
+    # The collision check's step: the body's farthest point moves at most this between two samples; the margin covers
+    # what the body can gain on an obstacle between them: chosen.
     path_step_m: float = 0.05
     v_samples: int = 7  # samples of the window's v range (both ends included): chosen
     omega_samples: int = 15  # samples of the window's omega range, an odd count so omega = 0 can be one: chosen
@@ -75,16 +91,18 @@ class DwaParams:
     heading_weight: float = 1.0
     dist_weight: float = 0.2
     velocity_weight: float = 0.2
+    # The room to turn (step 4): as much as dist, chosen.
+    turn_room_weight: float = 0.2
     # The final goal counts as reached within this: above paper 004 Table I's SLAM checkpoint errors (10.77 cm at
     # most), so SLAM noise cannot make the robot hunt for its goal: chosen.
     goal_tolerance_m: float = 0.15
 
     def __post_init__(self) -> None:
         positive = (self.max_v_m_s, self.max_omega_rad_s, self.max_accel_m_s2, self.max_yaw_accel_rad_s2,
-                    self.control_period_s, self.robot_radius_m, self.horizon_s, self.rollout_step_s,
+                    self.control_period_s, self.horizon_s, self.rollout_step_s,
                     self.path_step_m, self.goal_tolerance_m)
         if min(positive) <= 0 or self.margin_m < 0 or min(self.heading_weight, self.dist_weight,
-                                                          self.velocity_weight) < 0:
+                                                          self.velocity_weight, self.turn_room_weight) < 0:
             raise ValueError(f"DWA parameters must be positive (margin and weights may be 0): {self}")
         if self.v_samples < 2 or self.omega_samples < 2:
             raise ValueError(f"the window needs at least 2 samples per axis, got {self.v_samples} x "
@@ -93,10 +111,6 @@ class DwaParams:
         if self.horizon_s < stop_s:
             raise ValueError(f"horizon_s {self.horizon_s} s is shorter than the stopping time from full speed "
                              f"({stop_s:.2f} s): a collision-free arc must cover the braking distance; raise it")
-
-    @property
-    def collision_radius_m(self) -> float:
-        return self.robot_radius_m + self.margin_m
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -165,29 +179,51 @@ class DynamicWindow:
         v = np.repeat(vs, len(ws))  # (K,) the grid of samples, v-major
         w = np.tile(ws, len(vs))
         arcs = _arcs(pose, v, w, self._t_s)  # (K, T, 2), for the viewer
-        # The curvatures by arc length: unit speed at omega / v; a pure rotation stays where it is.
         moving = v > 0
-        curves = _arcs(pose, moving.astype(np.float64), np.where(moving, w / np.where(moving, v, 1.0), 0.0),
-                       self._s_m)  # (K, S, 2)
-        if len(obstacles):
-            d_m = cKDTree(obstacles).query(curves.reshape(-1, 2))[0].reshape(curves.shape[:2])
+        tree = cKDTree(obstacles) if len(obstacles) else None
+
+        # Step 3, the body over the horizon: each arc (a turn in place too) sampled in time so that the body's
+        # farthest point moves at most path_step_m between samples; rejected at its first contact.
+        fp = p.footprint
+        n = np.maximum(1, np.ceil((v + fp.circumscribed_m * np.abs(w)) * p.horizon_s / p.path_step_m)).astype(int)
+        arc = np.repeat(np.arange(len(v)), n)  # the arc of each sample
+        t = p.horizon_s * (np.arange(len(arc)) - np.repeat(np.cumsum(n) - n, n) + 1) / n[arc]
+        xy = _arcs_at(pose, v[arc], w[arc], t)  # (P, 2)
+        theta = pose.theta_rad + w[arc] * t
+        room_m = fp.circumscribed_m + p.margin_m
+        axle_m = tree.query(xy, distance_upper_bound=room_m)[0] if tree is not None else np.full(len(t), np.inf)
+        start_m = float(fp.clearance_m(np.array([[pose.x_m, pose.y_m]]), np.array([pose.theta_rad]), tree,
+                                       p.margin_m)[0])
+        # Contact: the body comes within the margin (or, when it is already within it, gets closer still).
+        contact = fp.within(xy, theta, tree, contact_gap_m(p.margin_m, start_m), axle_m)
+        rejected = np.zeros(len(v), bool)
+        rejected[arc[contact]] = True
+
+        # Fox's dist along each curvature (unit speed at omega / v) out to the fastest arc's length: the free length
+        # before the axle comes within half the body's width plus the margin of a point (the band the body sweeps
+        # moving forward). It only ranks the admissible arcs; their safety is step 3's.
+        kappa = np.where(moving, w / np.where(moving, v, 1.0), 0.0)
+        curves = _arcs(pose, moving.astype(np.float64), kappa, self._s_m)  # (K, S, 2)
+        if tree is not None:
+            d_m = tree.query(curves.reshape(-1, 2), distance_upper_bound=room_m)[0].reshape(curves.shape[:2])
         else:
             d_m = np.full(curves.shape[:2], np.inf)
-        # Contact: the disc enters an obstacle's radius (or, when map noise already put it inside, gets closer).
-        contact = d_m[:, 1:] < min(p.collision_radius_m, float(d_m[0, 0]))
-        # Fox's dist, conservatively the last sample before the first contact.
-        free_m = np.where(contact.any(axis=1), self._s_m[np.argmax(contact, axis=1)], np.inf)
-        rejected = free_m < v * p.horizon_s
-        # A pure rotation goes nowhere: it earns no free path (else its infinite "free arc" outscores every forward arc
+        band = d_m[:, 1:] < min(fp.half_width_m + p.margin_m, float(d_m[0, 0]))
+        free_m = np.where(band.any(axis=1), self._s_m[np.argmax(band, axis=1)], np.inf)
+        # A turn in place goes nowhere: it earns no free path (else its infinite "free arc" outscores every forward arc
         # that sees an obstacle anywhere ahead, and the robot stands still facing its goal).
         dist = np.where(moving, np.minimum(free_m, self._length_m) / self._length_m, 0.0)
         heading = 1.0 - np.abs(self._bearing_half_way(pose, v, w, target, distance_m)) / np.pi
+        # Room to turn: the nearest obstacle point to the axle over the horizon, up to the circumscribed radius plus
+        # the margin, where a turn in place is free whatever the heading.
+        turn_room = np.ones(len(v))
+        np.minimum.at(turn_room, arc, np.minimum(axle_m, room_m) / room_m)
         # Each term is normalised by its largest value over the admissible samples, as DWA implementations do: the
         # window is narrow (one period of acceleration), so on absolute scales the velocity term varies by about a
         # hundredth across it and the robot creeps wherever the heading term has a slight preference.
         ok = ~rejected
         scores = (p.heading_weight * _normalised(heading, ok) + p.dist_weight * _normalised(dist, ok)
-                  + p.velocity_weight * _normalised(v, ok))
+                  + p.velocity_weight * _normalised(v, ok) + p.turn_room_weight * _normalised(turn_room, ok))
         scores[rejected] = -np.inf
 
         velocities = np.column_stack([v, w])
@@ -237,6 +273,12 @@ def _normalised(term: npt.NDArray[np.float64], admissible: npt.NDArray[np.bool_]
     """term over its largest value among the admissible samples (unchanged when that is not positive)."""
     top = float(term[admissible].max()) if admissible.any() else 0.0
     return term / top if top > 0 else term
+
+
+def _arcs_at(pose: Pose2D, v: npt.NDArray[np.float64], w: npt.NDArray[np.float64],
+             t_s: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """(P, 2) the position on each of P constant-velocity arcs at its own time (all (P,))."""
+    return _arcs(pose, v, w, t_s[:, None])[:, 0]
 
 
 def _arcs(pose: Pose2D, v: npt.NDArray[np.float64], w: npt.NDArray[np.float64],

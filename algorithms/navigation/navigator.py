@@ -9,14 +9,17 @@ boundaries. numpy only, no ground truth.
 - no goal: take the next one (none: "done", braking; `max_goals` reached, or the explorer found no reachable goal
   this tick, when it tries again at the next);
 - the goal's time limit passed, or planning failed (goal outside the map, in an obstacle, unreachable; the robot
-  enclosed): give it up, "blocked", braking; the next tick takes the next goal;
+  enclosed): give it up, "blocked", braking; the next goal is taken `retry_after_s` later ("waiting" until then,
+  braking): with every goal of a list blocked on the map, the robot would otherwise give one up at every tick; a
+  listed goal the robot already stands at is passed over for the next one (it was "reached" once already);
 - the map changed since the plan: replan ("planning") when it is another grid or more than
   `replan_changed_fraction` of its cells changed label, or when the rest of the path now crosses cells the robot
   may not enter;
 - within the goal tolerance (DwaParams.goal_tolerance_m): "reached", braking;
 - stalled (the pose has moved less than `stall_motion_m` over the last `stall_time_s` of driving, turning
-  or not): "recovering": reverse straight at `backoff_v_m_s` for `backoff_s`, with a blocked
-  point remembered ahead of where the robot stalled, then plan again;
+  or not): "recovering": reverse straight at `backoff_v_m_s` for `backoff_s` while the body's way back is clear
+  of the obstacle points, with a blocked point remembered ahead of where the robot stalled, then plan again; the
+  goal's `max_stalls`-th stall gives it up ("blocked") instead;
 - otherwise DWA towards a point `lookahead_m` ahead along the path of the robot's projection onto it ("driving",
   or "planning" on a tick that planned); once that point is the goal itself, DWA also keeps to speeds that can
   stop there.
@@ -30,31 +33,45 @@ Decisions:
   at DWA's cautious speeds (about 0.3 m/s on average).
 - Stall recovery (ours, as a robot's navigation stack has its recovery behaviours): pressed against an obstacle
   the floor camera did not map (a desk leg in its blind zone or of the floor's colour, a pose off after a wrong loop
-  closure), DWA's window holds only creeping commands that cannot move the robot, and nothing else would end the
-  push before the goal's time limit. The obstacle is where the robot was heading: a point at the robot's radius
-  plus `blocked_margin_m` ahead, which DWA then treats as an obstacle point for the rest of the run (a bumper's
-  memory from odometry alone). Not the planner: blocked points between desk legs can wall the robot in on the
-  map, and every goal would then be given up at once (exploration gave up hundreds in 90 s that way).
+  closure), or hemmed in by points of the map within DWA's margin, DWA's window holds only creeping commands that
+  do not move the robot, and nothing else would end it before the goal's time limit. The obstacle is where the
+  robot was heading: a point at the body's front plus `blocked_margin_m` ahead. When the stall window's commands
+  would have carried the robot twice the stall distance, it was pushing against something: DWA then treats the
+  point as an obstacle for the rest of the run (a bumper's memory from odometry alone). When DWA itself held the
+  robot (creeping, no admissible motion), the point is no obstacle (one 5 cm ahead of the front, inside DWA's
+  margin, froze the robot there for good in nav/explore). Either way the planner makes it costly
+  (`stall_cost`), never forbidden: forbidden points between desk legs walled the robot in on the map, and every
+  goal was then given up at once (exploration gave up hundreds in 90 s that way); without the cost the planner
+  sends the robot straight back to the spot after every back-off.
+- The back-off is checked with the body (DWA's footprint) against the same obstacle points, at every tick: it stops
+  where the way back is blocked, since unchecked it reversed into the desk leg behind. A goal that
+  stalls the robot twice is given up: the planner's path runs where DWA will not go (a gap the map shows wider
+  than it is, as a chair base seen only at its near rim), and backing off and planning the same path again would
+  only stall there until the goal's time limit (60 s of creeping in the smoke `nav/explore`, seed 1).
 - The host passes the keyframe positions (`visited_xy`, e.g. SlamOutput.poses[:, :2]) for the explorer's revisits:
   loop closures can only happen at keyframes.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
+from scipy.spatial import cKDTree
 
 from rigbench.algorithms.navigation.dwa import DwaResult, DynamicWindow
 from rigbench.algorithms.navigation.explore import Explorer, Goal
-from rigbench.algorithms.navigation.planner import GridPlanner, Path, PlanningError, Traversability, check_labels
-from rigbench.algorithms.slam.types import GridGeometry
+from rigbench.algorithms.navigation.footprint import contact_gap_m
+from rigbench.algorithms.navigation.planner import (GridPlanner, Path, PlanningError, Traversability, cells_of,
+                                                    check_labels)
+from rigbench.algorithms.slam.types import GridGeometry, SlamInputError
 from rigbench.algorithms.types import Pose2D, WheelCommand
 
-NavState = Literal["planning", "driving", "recovering", "reached", "blocked", "done"]
+NavState = Literal["planning", "driving", "recovering", "reached", "blocked", "waiting", "done"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -76,6 +93,19 @@ class NavigatorParams:
     backoff_s: float = 1.5
     backoff_v_m_s: float = -0.15
     blocked_margin_m: float = 0.05
+    # The back-off keeps the body this far from every obstacle point (or no nearer one it is already within): less
+    # than DWA's margin, since backing out of a stall is the way out of a place where the map put points within
+    # the margin on every side (a false obstacle along the robot's flank froze DWA in nav/goal_pairs); a boundary's
+    # scatter: chosen.
+    backoff_gap_m: float = 0.02
+    max_stalls: int = 2  # per goal (see the module docstring)
+    # Planning cells within the planner's inflation distance of a blocked point cost this many times more: paths go
+    # round where the robot stalled if a detour of up to this factor exists, and through it otherwise (see the
+    # module docstring): chosen.
+    stall_cost: float = 5.0
+    # After a goal is given up, the next is taken this much later (the map may have grown): about the time between
+    # keyframes at DWA's cruising speed; chosen.
+    retry_after_s: float = 1.0
 
     def __post_init__(self) -> None:
         if not (self.lookahead_m > 0 and self.goal_time_limit_s > 0 and 0 <= self.replan_changed_fraction
@@ -83,6 +113,10 @@ class NavigatorParams:
             raise ValueError(f"navigator parameters out of range: {self}")
         if self.max_goals is not None and self.max_goals < 1:
             raise ValueError(f"max_goals must be None or >= 1, got {self.max_goals}")
+        if (self.max_stalls < 1 or not self.backoff_v_m_s < 0 or self.retry_after_s < 0 or self.backoff_gap_m < 0
+                or not self.stall_cost >= 1):
+            raise ValueError(f"max_stalls and stall_cost must be >= 1, backoff_v_m_s < 0, retry_after_s and "
+                             f"backoff_gap_m >= 0, got {self}")
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -141,14 +175,24 @@ class Navigator:
         self._progress_m = 0.0  # arc length along the path of the robot's projection onto it
         self._plan_labels: npt.NDArray[np.int8] | None = None
         self._plan_geometry: GridGeometry | None = None
-        self._driving: list[tuple[float, Pose2D]] = []  # (stamp, pose) while driving, the last stall_time_s
+        # (stamp, pose, the forward speed commanded at the tick before) while driving, the last stall_time_s
+        self._driving: list[tuple[float, Pose2D, float]] = []
+        self._last_v_m_s = 0.0
         self._backoff_until_s = -np.inf
-        self._blocked_xy = np.zeros((0, 2))  # where the robot stalled: obstacles for DWA and the planner
+        self._stalls = 0  # stalls since the current goal was taken
+        self._retry_at_s = -np.inf  # no goal is taken before this (after one was given up)
+        self._blocked_xy = np.zeros((0, 2))  # where the robot stalled pushing: obstacles for DWA, costly to plan over
+        self._avoid_xy = np.zeros((0, 2))  # where it stalled at all: costly to plan over
 
     @property
     def blocked_xy(self) -> npt.NDArray[np.float64]:
-        """(K, 2) the points the robot stalled against, map frame."""
+        """(K, 2) the points the robot stalled against while pushing, map frame (DWA's obstacles)."""
         return self._blocked_xy.copy()
+
+    @property
+    def avoided_xy(self) -> npt.NDArray[np.float64]:
+        """(K, 2) the points ahead of every stall, map frame (costly for the planner)."""
+        return self._avoid_xy.copy()
 
     def command(self, stamp_s: float, pose: Pose2D, velocity: tuple[float, float], labels: npt.NDArray[np.int8],
                 geometry: GridGeometry, obstacle_xy: npt.ArrayLike, *, visited_xy: npt.ArrayLike = ()) -> NavStep:
@@ -169,6 +213,8 @@ class Navigator:
         if self._goal is None:
             if self.params.max_goals is not None and self._goals_done >= self.params.max_goals:
                 return NavStep(brake, None, None, "done", None)
+            if stamp_s < self._retry_at_s:
+                return NavStep(brake, None, None, "waiting", None)
             self._goal = self._take_goal(pose, labels, geometry, visited_xy, stamp_s)
             if self._goal is None:
                 return NavStep(brake, None, None, "done", None)
@@ -179,31 +225,46 @@ class Navigator:
         here = np.array([pose.x_m, pose.y_m])
 
         if stamp_s - self._goal_since_s > self.params.goal_time_limit_s:
-            return self._give_up(brake, f"not reached within {self.params.goal_time_limit_s:.0f} s")
+            return self._give_up(brake, f"not reached within {self.params.goal_time_limit_s:.0f} s", stamp_s)
         if np.linalg.norm(goal_xy - here) < self.dwa.params.goal_tolerance_m:
             path = self._path
             self._finish_goal()
             return NavStep(brake, goal, None, "reached", None, path)
 
-        if stamp_s < self._backoff_until_s:
-            return NavStep(WheelCommand(self.params.backoff_v_m_s, 0.0), goal, None, "recovering", None, self._path)
-        if self._stalled(stamp_s, pose):
-            ahead = self.dwa.params.robot_radius_m + self.params.blocked_margin_m
-            self._blocked_xy = np.vstack([self._blocked_xy, here + ahead * np.array([np.cos(pose.theta_rad),
-                                                                                     np.sin(pose.theta_rad)])])
-            self._backoff_until_s = stamp_s + self.params.backoff_s
-            self._path, self._driving = None, []
-            return NavStep(WheelCommand(self.params.backoff_v_m_s, 0.0), goal, None, "recovering", None, None)
+        obstacle_xy = np.asarray(obstacle_xy, np.float64)
+        if obstacle_xy.size == 0:
+            obstacle_xy = obstacle_xy.reshape(0, 2)
+        if obstacle_xy.ndim != 2 or obstacle_xy.shape[1] != 2 or not np.all(np.isfinite(obstacle_xy)):
+            raise SlamInputError(f"obstacle_xy must be finite (M, 2) map-frame points, got shape {obstacle_xy.shape}")
         if len(self._blocked_xy):
-            obstacle_xy = np.vstack([np.asarray(obstacle_xy, np.float64).reshape(-1, 2), self._blocked_xy])
+            obstacle_xy = np.vstack([obstacle_xy, self._blocked_xy])
+        if stamp_s >= self._backoff_until_s and self._stalled(stamp_s, pose):
+            self._stalls += 1
+            ahead = self.dwa.params.footprint.front_m + self.params.blocked_margin_m
+            spot = here + ahead * np.array([np.cos(pose.theta_rad), np.sin(pose.theta_rad)])
+            self._avoid_xy = np.vstack([self._avoid_xy, spot])
+            if self._pushing():
+                self._blocked_xy = np.vstack([self._blocked_xy, spot])
+            if self._stalls >= self.params.max_stalls:
+                return self._give_up(brake, f"stalled {self._stalls} times on the way", stamp_s)
+            self._backoff_until_s = stamp_s + self.params.backoff_s
+            self._path, self._driving, self._last_v_m_s = None, [], 0.0
+        if stamp_s < self._backoff_until_s:
+            if self._way_back_clear(pose, obstacle_xy):
+                return NavStep(WheelCommand(self.params.backoff_v_m_s, 0.0), goal, None, "recovering", None,
+                               self._path)
+            self._backoff_until_s = -np.inf  # blocked behind: stop backing off, and plan from here
+            return NavStep(brake, goal, None, "recovering", None, self._path)
 
         path = self._path
         planned = False
         if path is None or self._map_invalidates_plan(path, labels, geometry):
             try:
-                path = self.planner.plan(here, goal_xy, labels, geometry)
+                trav = _avoiding(self.planner.traversability(labels, geometry), self._avoid_xy,
+                                 self.planner.params.inflation_m, self.params.stall_cost)
+                path = self.planner.plan_on(trav, here, goal_xy, labels, geometry)
             except PlanningError as err:
-                return self._give_up(brake, str(err))
+                return self._give_up(brake, str(err), stamp_s)
             self._path, self._progress_m, planned = path, 0.0, True
             self._plan_labels, self._plan_geometry = labels.copy(), geometry
 
@@ -211,17 +272,39 @@ class Navigator:
         target_m = self._progress_m + self.params.lookahead_m
         waypoint = _point_at(path, target_m)
         result = self.dwa.plan(pose, velocity, waypoint, obstacle_xy, final=target_m >= path.length_m)
+        self._last_v_m_s = result.command.v_m_s
         return NavStep(result.command, goal, waypoint, "planning" if planned else "driving", result, path)
+
+    def _way_back_clear(self, pose: Pose2D, obstacle_xy: npt.NDArray[np.float64]) -> bool:
+        """Whether the body can reverse straight by one collision-check step (path_step_m, more than the stopping
+        distance from the back-off speed) and keep `backoff_gap_m` from every obstacle point (or get no nearer one it
+        is already within)."""
+        dwa, gap_m = self.dwa.params, self.params.backoff_gap_m
+        if not len(obstacle_xy):
+            return True
+        tree = cKDTree(obstacle_xy)
+        s_m = np.linspace(0.0, dwa.path_step_m, 3)
+        xy = np.array([pose.x_m, pose.y_m]) - s_m[:, None] * np.array([np.cos(pose.theta_rad), np.sin(pose.theta_rad)])
+        theta = np.full(len(s_m), pose.theta_rad)
+        start_m = float(dwa.footprint.clearance_m(xy[:1], theta[:1], tree, gap_m)[0])
+        return not dwa.footprint.within(xy[1:], theta[1:], tree, contact_gap_m(gap_m, start_m)).any()
+
+    def _pushing(self) -> bool:
+        """Whether the stall window's commands would have carried the robot twice the stall distance: it was pushing
+        against something, not held still by DWA itself (which finds no admissible motion among the map's points)."""
+        t = np.array([stamp for stamp, _, _ in self._driving])
+        v = np.array([v for _, _, v in self._driving])
+        return float(np.sum(v[1:] * np.diff(t))) > 2.0 * self.params.stall_motion_m
 
     def _stalled(self, stamp_s: float, pose: Pose2D) -> bool:
         """Whether the robot has been driving for stall_time_s without moving (see the module docstring)."""
-        self._driving.append((stamp_s, pose))
+        self._driving.append((stamp_s, pose, self._last_v_m_s))
         # keep the newest pose at least stall_time_s old as the window's start
         while len(self._driving) > 1 and stamp_s - self._driving[1][0] >= self.params.stall_time_s:
             self._driving.pop(0)
         if stamp_s - self._driving[0][0] < self.params.stall_time_s:
             return False
-        xy = np.array([[p.x_m, p.y_m] for _, p in self._driving])
+        xy = np.array([[p.x_m, p.y_m] for _, p, _ in self._driving])
         return float(np.max(np.linalg.norm(xy - xy[0], axis=1))) < self.params.stall_motion_m
 
     def _take_goal(self, pose: Pose2D, labels: npt.NDArray[np.int8], geometry: GridGeometry,
@@ -231,8 +314,11 @@ class Navigator:
                 return self._explorer.next_goal(pose, labels, geometry, visited_xy, stamp_s)
             except PlanningError:  # the robot enclosed on the map: nothing to explore from here
                 return None
-        x, y = self._targets[self._next_target]
-        self._next_target = (self._next_target + 1) % len(self._targets)
+        for _ in range(len(self._targets)):
+            x, y = self._targets[self._next_target]
+            self._next_target = (self._next_target + 1) % len(self._targets)
+            if math.hypot(x - pose.x_m, y - pose.y_m) >= self.dwa.params.goal_tolerance_m or len(self._targets) == 1:
+                break
         return Goal(float(x), float(y), "given")
 
     def _map_invalidates_plan(self, path: Path, labels: npt.NDArray[np.int8], geometry: GridGeometry) -> bool:
@@ -252,17 +338,43 @@ class Navigator:
         ahead = _rest_of(path, self._progress_m + self.planner.params.inflation_m)
         return any(not np.isfinite(trav.segment_max_cost(a, b)) for a, b in zip(ahead[:-1], ahead[1:]))
 
-    def _give_up(self, brake: WheelCommand, reason: str) -> NavStep:
+    def _give_up(self, brake: WheelCommand, reason: str, stamp_s: float) -> NavStep:
         goal = self._goal
         self._finish_goal()
+        self._retry_at_s = stamp_s + self.params.retry_after_s
         return NavStep(brake, goal, None, "blocked", None, None, reason)
 
     def _finish_goal(self) -> None:
         self._driving = []
+        self._last_v_m_s = 0.0
+        self._stalls = 0
+        self._backoff_until_s = -np.inf
         self._goal = None
         self._path = None
         self._plan_labels = None
         self._goals_done += 1
+
+
+def _avoiding(trav: Traversability, blocked_xy: npt.NDArray[np.float64], radius_m: float, factor: float
+              ) -> Traversability:
+    """The planning grid with the cells whose centres lie within radius_m of a blocked point costing `factor` times
+    more."""
+    if not len(blocked_xy):
+        return trav
+    g = trav.geometry
+    rows, cols = g.shape
+    near = np.zeros(g.shape, bool)
+    reach = int(np.ceil(radius_m / g.resolution_m)) + 1
+    for x, y in blocked_xy:  # a few points: each one's window of cells
+        r0, c0 = cells_of(g, [x, y])[0]
+        r = np.arange(max(r0 - reach, 0), min(r0 + reach + 1, rows))
+        c = np.arange(max(c0 - reach, 0), min(c0 + reach + 1, cols))
+        if not (len(r) and len(c)):
+            continue
+        cx = g.origin_xy_m[0] + (c + 0.5) * g.resolution_m
+        cy = g.origin_xy_m[1] + (r + 0.5) * g.resolution_m
+        near[np.ix_(r, c)] |= np.hypot(cx[None, :] - x, cy[:, None] - y) <= radius_m
+    return Traversability(g, np.where(near, trav.cost * factor, trav.cost), trav.unknown.copy())
 
 
 def _cumulative_m(path: Path) -> npt.NDArray[np.float64]:

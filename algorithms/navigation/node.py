@@ -8,6 +8,13 @@ of a fixed number of recent keyframes ... binarized to obtain boundaries" (III-E
 (`command`): the navigator's decision at its own period, the last one held in between.
 
 Decisions:
+- The medium map (DWA's) is fused in the wheel-odometry frame, about the robot's odometry pose, and placed in the
+  map frame at its SLAM pose, as ROS keeps its local costmap in `odom` (REP 105): odometry drifts slowly and
+  smoothly over the few metres the recent keyframes span (about 0.4 deg per metre of heading here), while a loop
+  closure, right or wrong, can bend the recent keyframes' SLAM poses against one another. Fused at the SLAM poses,
+  the first 240 s of nav/explore (seed 0) had the robot drive into a desk leg twice while its SLAM pose was 0.31 m
+  off the truth after a closure; fused in the odometry frame, the same 240 s had no collision.
+  The global map (the planner's) stays in the map frame, as it must to be re-anchored at every relaxation.
 - The maps are refreshed at keyframes only: a keyframe comes every beta of travel or on an appearance change (a
   turn), which is when the floor camera has seen new floor; between keyframes the same boundary serves DWA.
 - The velocity is the odometry's over its last `velocity_window_s`: what the encoders say, not what was commanded
@@ -17,6 +24,11 @@ Decisions:
   DWA reads only the live medium map: it avoids what the cameras see, never a remembered obstacle.
 - Goal events (reached, given up) are queued until the next `observe` hands them out, so that none is lost between
   a control tick and the next observation.
+- Footprint clearing (as ROS costmaps clear the robot's footprint): the floor the body stood on at every keyframe
+  pose is FREE on the planner's map, whatever the map says: an obstacle cell there is one of the map's false ones.
+  Without it a false obstacle 0.15 m from the axle, under the body, left the planner no start cell, and the
+  explorer found no goal for the last 19 of 20 minutes (nav/explore, seed 0). The cells follow the relaxed poses
+  (swept again whenever the keyframe poses moved); the scored maps are left as they are.
 """
 
 from __future__ import annotations
@@ -32,15 +44,17 @@ from rigbench.algorithms.navigation.navigator import Navigator, NavStep
 from rigbench.algorithms.slam.map_file import LabelMap, overlay
 from rigbench.algorithms.slam.occupancy import OccupancyParams, medium_map, obstacle_boundary
 from rigbench.algorithms.slam.pipeline import NodeOutput
-from rigbench.algorithms.slam.types import UNKNOWN, GridGeometry, LocalMap
+from rigbench.algorithms.slam.types import FREE, OBSTACLE, UNKNOWN, GridGeometry, LocalMap
 from rigbench.algorithms.types import Pose2D, WheelCommand
 
 
 @dataclass(frozen=True, slots=True)
 class NavNodeParams:
-    # "a fixed number of recent keyframes": 10 keyframes are about 1.5 m of travel at beta = 0.15 m, the near
-    # floor view's depth; the paper gives no number: chosen.
-    recent_keyframes: int = 10
+    # "a fixed number of recent keyframes" (the paper gives no number): 40 keyframes are up to 6 m of travel at
+    # beta = 0.15 m (less on turns, where keyframes also come on appearance changes), the medium grid's width, so
+    # what the robot passed stays under DWA while it turns round in it. With 10 (1.5 m) a chair base seen on the
+    # way in had left the map when the robot turned back into it (the smoke nav/explore, seed 1): chosen.
+    recent_keyframes: int = 40
     medium_half_extent_m: float = 3.0  # the medium grid: 6 x 6 m around the robot, beyond DWA's 2 s horizon
     control_period_s: float = 0.05  # DWA's period (DwaParams.control_period_s)
     velocity_window_s: float = 0.1
@@ -70,7 +84,8 @@ class NavNode:
         self.floor_cameras = tuple(floor_cameras)
         self.params = params
         self.occupancy = occupancy
-        self._recent: deque[list[tuple[int, LocalMap]]] = deque(maxlen=params.recent_keyframes)
+        # each recent keyframe's local maps with its wheel-odometry pose (the medium map's frame, see the docstring)
+        self._recent: deque[list[tuple[Pose2D, LocalMap]]] = deque(maxlen=params.recent_keyframes)
         self._odom: deque[tuple[float, Pose2D]] = deque()
         self._stamp_s: float | None = None
         self._pose: Pose2D | None = None
@@ -82,6 +97,9 @@ class NavNode:
         self._command = WheelCommand(0.0, 0.0)
         self._events: list[NavStep] = []
         self._step: NavStep | None = None
+        self._swept: npt.NDArray[np.bool_] | None = None  # cells under the body at the keyframes, planner's grid
+        self._swept_geometry: GridGeometry | None = None
+        self._swept_poses = np.zeros((0, 3))  # the keyframe poses the cells were swept at
 
     def observe(self, out: NodeOutput) -> NavReport:
         self._stamp_s = out.stamp_s
@@ -91,8 +109,9 @@ class NavNode:
             while len(self._odom) > 2 and out.stamp_s - self._odom[1][0] >= self.params.velocity_window_s:
                 self._odom.popleft()
         if out.primary_keyframe is not None:
-            self._recent.append([(out.primary_keyframe, m) for c in self.floor_cameras
-                                 if (m := out.local_maps.get(c)) is not None])
+            if out.odom is not None:
+                self._recent.append([(out.odom, m) for c in self.floor_cameras
+                                     if (m := out.local_maps.get(c)) is not None])
             self._refresh_maps(out)
         events, self._events = tuple(self._events), []
         return NavReport(events, self._step)
@@ -104,9 +123,10 @@ class NavNode:
         labels, geometry = global_map.labels(), global_map.geometry
         if self.prior is not None:
             labels, geometry = overlay(labels, geometry, self.prior)
-        self._labels, self._geometry = self._covering(labels, geometry)
+        labels, geometry = self._covering(labels, geometry)
+        self._labels, self._geometry = self._cleared(labels, geometry, poses), geometry
         self._visited_xy = poses[:, :2].copy()
-        if self._pose is None:
+        if self._pose is None or out.odom is None:
             return
         h, r = self.params.medium_half_extent_m, self.occupancy.resolution_m
         n = int(round(2 * h / r))
@@ -114,11 +134,25 @@ class NavNode:
         recent = [pair for keyframe in self._recent for pair in keyframe]
         if not recent:
             return
-        fused = medium_map([m for _, m in recent], poses[[i for i, _ in recent]], self._pose, geometry, self.occupancy)
+        odom_poses = np.array([[p.x_m, p.y_m, p.theta_rad] for p, _ in recent])
+        fused = medium_map([m for _, m in recent], odom_poses, out.odom, geometry, self.occupancy)
         boundary_base = obstacle_boundary(fused.labels(), geometry)
         c, s = math.cos(self._pose.theta_rad), math.sin(self._pose.theta_rad)
         R = np.array([[c, -s], [s, c]])
         self._obstacles_xy = boundary_base @ R.T + np.array([self._pose.x_m, self._pose.y_m])
+
+    def _cleared(self, labels: npt.NDArray[np.int8], geometry: GridGeometry, poses: npt.NDArray[np.float64]
+                 ) -> npt.NDArray[np.int8]:
+        """The labels with the cells under the body at every keyframe pose FREE (see the module docstring)."""
+        done = self._swept_poses
+        if (self._swept is None or geometry != self._swept_geometry or len(poses) < len(done)
+                or not np.array_equal(poses[:len(done)], done)):  # another grid, or the poses were relaxed
+            self._swept = np.zeros(geometry.shape, bool)
+            self._swept_geometry, done = geometry, done[:0]
+        rows, cols = self.navigator.dwa.params.footprint.cells(poses[len(done):], geometry)
+        self._swept[rows, cols] = True
+        self._swept_poses = poses.copy()
+        return np.where(self._swept & (labels == OBSTACLE), np.int8(FREE), labels).astype(np.int8)
 
     def _covering(self, labels: npt.NDArray[np.int8], geometry: GridGeometry
                   ) -> tuple[npt.NDArray[np.int8], GridGeometry]:

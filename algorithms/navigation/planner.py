@@ -61,8 +61,9 @@ class StartError(PlanningError):
 
 @dataclass(frozen=True, slots=True)
 class PlannerParams:
-    # Pioneer 3-DX as a circle about its wheel axle: 0.26 m covers the 0.455 x 0.38 m body's sides and front; the
-    # corners reach about 0.30 m, which the margin covers.
+    # Pioneer 3-DX as a circle about its wheel axle for the path: 0.26 m covers the 485 x 381 mm body's sides
+    # (0.19 m) and front (0.20 m) as it drives along the path; its rear corners reach 0.345 m, which only matters
+    # when it turns, and DWA checks turns with the body's rectangle (footprint.py).
     robot_radius_m: float = 0.26
     # Map noise at obstacle boundaries (the paper's grids are 1 cm; boundaries scatter by a few cm): chosen.
     margin_m: float = 0.05

@@ -47,13 +47,16 @@ def _record_views(ctx: RunContext) -> RecordViews:
     return SlamViews(ctx)
 
 
-def _bench_slam(keyframes: int = 2500, frames: int = 30) -> dict:
+def _bench_slam(keyframes: int = 2500, frames: int = 30, decisions: int = 100) -> dict:
     """Paper 004's goals: place retrieval over 2,500 keyframes (<= 2 ms), relaxing a 2,500-node pose graph
-    (<= 100 ms), free-space classification of one floor frame (<= 10 ms), each beside a naive way in the same run."""
+    (<= 100 ms), free-space classification of one floor frame (<= 10 ms), each beside a naive way in the same run;
+    and one DWA decision with the robot's body (ours: <= 10 ms)."""
     from rigbench.scenarios.families.slam.bench_backend import bench_backend
+    from rigbench.scenarios.families.slam.bench_dwa import bench_dwa
     from rigbench.scenarios.families.slam.bench_free_space import bench_free_space
 
-    return {"backend": bench_backend(keyframes=keyframes), "free_space": bench_free_space(frames=frames)}
+    return {"backend": bench_backend(keyframes=keyframes), "free_space": bench_free_space(frames=frames),
+            "navigation": bench_dwa(decisions=decisions)}
 
 
 FAMILY = Family(

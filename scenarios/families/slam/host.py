@@ -53,6 +53,7 @@ def nav_node(ctx: RunContext) -> NavNode:
     at a cost: the map is built on the way, in both modes), and the goals (the file's points, or exploration)."""
     from rigbench.algorithms.navigation.dwa import DwaParams, DynamicWindow
     from rigbench.algorithms.navigation.explore import Explorer, ExplorerParams
+    from rigbench.algorithms.navigation.footprint import Footprint
     from rigbench.algorithms.navigation.navigator import Navigator, NavigatorParams
     from rigbench.algorithms.navigation.planner import GridPlanner
     from rigbench.sim.robot_spec import ROBOT_SPECS
@@ -61,7 +62,8 @@ def nav_node(ctx: RunContext) -> NavNode:
     nav = spec.slam.nav
     robot = ROBOT_SPECS[spec.world.robot]
     dwa = DwaParams(max_omega_rad_s=robot.max_yaw_rate_rad_s, max_accel_m_s2=robot.max_accel_m_s2,
-                    max_yaw_accel_rad_s2=robot.max_yaw_accel_rad_s2, goal_tolerance_m=nav.goal_tolerance_m)
+                    max_yaw_accel_rad_s2=robot.max_yaw_accel_rad_s2, goal_tolerance_m=nav.goal_tolerance_m,
+                    footprint=Footprint.of_body(robot.body_length_m, robot.body_width_m, robot.body_centre_x_m))
     explorer_params = ExplorerParams()
     planner = GridPlanner(explorer_params.planner)
     if nav.mode == "explore":

@@ -71,7 +71,11 @@ class SlamViews:
                 for name, m in node.maps.items():
                     rec.log(f"/slam/map/{name}", rr.Image(label_image(m.labels())))
         nav = getattr(output, "nav", None)
-        dwa = getattr(nav, "dwa", None) if nav is not None else None
-        if dwa is not None and len(dwa.arcs):
-            arcs = [np.c_[a, np.full(len(a), 0.04)] for a in dwa.arcs[:: max(1, len(dwa.arcs) // 40)]]
-            rec.log("/world/nav/arcs", rr.LineStrips3D(arcs, colors=[[60, 160, 255]], radii=0.004))
+        step = nav.step if nav is not None else None
+        dwa = step.dwa if step is not None else None
+        if dwa is not None and len(dwa.arcs_xy_m):
+            # DWA's candidates, thinned to about 40: kept ones blue, rejected ones (the body would touch) grey
+            keep = np.arange(0, len(dwa.arcs_xy_m), max(1, len(dwa.arcs_xy_m) // 40))
+            arcs = [np.c_[dwa.arcs_xy_m[k], np.full(dwa.arcs_xy_m.shape[1], 0.04)] for k in keep]
+            colors = [[60, 160, 255] if dwa.admissible[k] else [150, 150, 150] for k in keep]
+            rec.log("/world/nav/arcs", rr.LineStrips3D(arcs, colors=colors, radii=0.004))

@@ -8,15 +8,38 @@ import numpy as np
 import pytest
 
 from rigbench.algorithms.navigation.dwa import DwaParams, DwaResult, DynamicWindow
+from rigbench.algorithms.navigation.footprint import Footprint
 from rigbench.algorithms.slam.types import SlamInputError
 from rigbench.algorithms.types import Pose2D
 
 PARAMS = DwaParams()
 DT = PARAMS.control_period_s
-# Between two collision samples (path_step_m of arc apart) the disc is within path_step_m / 2 of one of them, so it
-# can come that much nearer an obstacle than both samples (on tight turns; about 1 mm on straight arcs).
-SAMPLING_M = 0.5 * PARAMS.path_step_m
+# Between two collision samples the body's farthest point moves at most path_step_m, so the body can come up to
+# that much nearer an obstacle than both samples show.
+SAMPLING_M = PARAMS.path_step_m
 NO_OBSTACLES = np.zeros((0, 2))
+
+
+def body_gap_m(pose: Pose2D, points: np.ndarray, footprint: Footprint = PARAMS.footprint) -> float:
+    """The gap between the body and the nearest point, by brute force: the rectangle filled with points 5 mm apart
+    (0 when a point is inside)."""
+    xs = np.arange(-footprint.rear_m, footprint.front_m + 1e-9, 0.005)
+    ys = np.arange(-footprint.half_width_m, footprint.half_width_m + 1e-9, 0.005)
+    body = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    c, s = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
+    world = body @ np.array([[c, s], [-s, c]]) + (pose.x_m, pose.y_m)
+    return float(np.min(np.linalg.norm(world[:, None] - points[None], axis=2)))
+
+
+def poses_on_arc(pose: Pose2D, v: float, w: float, t_s: np.ndarray) -> list[Pose2D]:
+    """The poses of a constant-velocity arc at times t_s (heading with them)."""
+    out = []
+    for t in t_s:
+        half = 0.5 * w * t
+        chord = v * t * np.sinc(half / np.pi)
+        out.append(Pose2D(pose.x_m + chord * math.cos(pose.theta_rad + half),
+                          pose.y_m + chord * math.sin(pose.theta_rad + half), pose.theta_rad + 2 * half))
+    return out
 
 
 def wall_x(x_m: float, y_lo_m: float, y_hi_m: float) -> np.ndarray:
@@ -85,14 +108,43 @@ def test_a_wall_ahead_makes_it_turn_or_slow_and_no_chosen_arc_touches_it() -> No
     straight = np.flatnonzero(np.isclose(result.velocities[:, 1], 0.0) & (result.velocities[:, 0] >= 0.45))
     assert len(straight) and np.all(~result.admissible[straight])
     assert result.command.v_m_s < 0.5 or abs(result.command.omega_rad_s) > 0
-    # In closed loop, towards a goal behind the wall: every chosen arc keeps the disc off the wall.
+    # In closed loop, towards a goal behind the wall: the body never comes within the margin of the wall (less what
+    # it can gain between two check samples), over the stretch each chosen arc promised, and never touches it.
     poses, results = drive(dwa, Pose2D(0, 0, 0), np.array([3.0, 0.0]), wall, seconds=8.0)
-    for r in results:
+    for pose, r in zip(poses[::10], results[::10]):
         if r.chosen >= 0:
-            gap_m = np.min(np.linalg.norm(r.arcs_xy_m[r.chosen][:, None] - wall[None], axis=2))
-            assert gap_m >= PARAMS.collision_radius_m - SAMPLING_M - 1e-9, gap_m
-    body_m = min(np.min(np.hypot(wall[:, 0] - p.x_m, wall[:, 1] - p.y_m)) for p in poses)
-    assert body_m > PARAMS.robot_radius_m, body_m
+            v, w = r.velocities[r.chosen]
+            t_s = np.linspace(0.0, PARAMS.horizon_s, 21)
+            gaps = [body_gap_m(p, wall) for p in poses_on_arc(pose, v, w, t_s)]
+            assert min(gaps) >= PARAMS.margin_m - SAMPLING_M, (v, w, gaps)
+    assert min(body_gap_m(p, wall) for p in poses[::5]) > 0.0
+
+
+def test_a_turn_in_place_that_would_sweep_the_rear_into_a_leg_is_rejected() -> None:
+    # A desk leg (5 cm) behind the robot's left rear corner, 0.05 m clear of the body at rest: the corner is 0.345 m
+    # from the axle, so turning left swings it into the leg; a disc of 0.26 m about the axle (the model before) sees
+    # the leg 0.35 m away and would have let the robot turn.
+    fp = PARAMS.footprint
+    corner = np.array([-fp.rear_m, fp.half_width_m])
+    leg_centre = corner + np.array([0.0, 0.05 + 0.025])
+    a = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    leg = leg_centre + 0.025 * np.column_stack([np.cos(a), np.sin(a)])
+    pose = Pose2D(0.0, 0.0, 0.0)
+    assert body_gap_m(pose, leg) == pytest.approx(0.05, abs=0.006)
+    # From rest, the goal behind the robot: only turns in place (and standing still) are in the window.
+    result = DynamicWindow().plan(pose, (0.0, 0.0), np.array([-3.0, 0.5]), leg, final=False)
+    v, w = result.velocities.T
+    # A right turn (omega < 0) carries the left rear corner towards +y, into the leg; a left turn carries it away.
+    assert np.all(~result.admissible[(v == 0) & (w < 0)])
+    assert np.all(result.admissible[(v == 0) & (w > 0)])
+    # What DWA rejected sweeps the body nearer the leg than it starts; what it kept keeps the margin.
+    start_gap = body_gap_m(pose, leg)
+    for k in np.flatnonzero(v == 0):
+        gap = min(body_gap_m(p, leg) for p in poses_on_arc(pose, 0.0, w[k], np.linspace(0, PARAMS.horizon_s, 41)))
+        if result.admissible[k]:
+            assert gap >= PARAMS.margin_m - SAMPLING_M, (w[k], gap)
+        else:
+            assert gap < start_gap, (w[k], gap)
 
 
 def test_no_admissible_arc_means_full_braking() -> None:

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
 from rigbench.algorithms.navigation.dwa import DwaParams, DynamicWindow
 from rigbench.algorithms.navigation.explore import Explorer, ExplorerParams
@@ -37,11 +38,17 @@ def boundary_xy(labels: np.ndarray) -> np.ndarray:
     return GEOMETRY.cell_centres_m()[obstacle & ~ndimage.binary_erosion(obstacle, border_value=1)]
 
 
-def body_clearance_m(xy: np.ndarray, labels: np.ndarray) -> float:
-    """Distance from a point to the nearest obstacle cell (the cell as a square, not its centre)."""
+def body_clearance_m(pose: Pose2D, labels: np.ndarray) -> float:
+    """A lower bound of the gap between the robot's body (DWA's footprint, filled with points 1 cm apart) and the
+    nearest obstacle cell (a cell's square lies within half its diagonal of its centre)."""
+    fp = DwaParams().footprint
+    xs = np.arange(-fp.rear_m, fp.front_m + 1e-9, 0.01)
+    ys = np.arange(-fp.half_width_m, fp.half_width_m + 1e-9, 0.01)
+    body = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    c, s = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
+    world = body @ np.array([[c, s], [-s, c]]) + (pose.x_m, pose.y_m)
     centres = GEOMETRY.cell_centres_m()[labels == OBSTACLE]
-    gap = np.maximum(np.abs(centres - xy) - 0.5 * RES_M, 0.0)
-    return float(np.min(np.hypot(gap[:, 0], gap[:, 1])))
+    return float(cKDTree(centres).query(world)[0].min()) - RES_M / math.sqrt(2.0)
 
 
 def drive(nav: Navigator, labels: np.ndarray, seconds: float, *, pose: Pose2D = Pose2D(*A, 0.0),
@@ -79,8 +86,8 @@ def test_goal_pairs_through_the_doorway_without_touching_an_obstacle() -> None:
     assert np.any(xy[:, 0] > 2.3) and np.any(xy[:, 0] < 1.8)  # it did cross to the other room and back
     rc = np.floor(xy[:, ::-1] / RES_M).astype(int)
     assert np.all(labels[rc[:, 0], rc[:, 1]] != OBSTACLE)  # the centre never in an obstacle cell
-    clearance_m = min(body_clearance_m(p, labels) for p in xy)
-    assert clearance_m > DwaParams().robot_radius_m, clearance_m  # the body never overlaps one either
+    clearance_m = min(body_clearance_m(p, labels) for p in poses[::2])
+    assert clearance_m > 0.0, clearance_m  # the body never overlaps one either
     assert all(s.path is not None for s in steps if s.state == "reached")  # a viewer can still draw the path
     at_goal = [p for p, s in zip(poses, steps) if s.state == "reached"]
     for p, goal in zip(at_goal, reached):
@@ -92,10 +99,15 @@ def test_an_unreachable_goal_is_given_up_and_the_next_one_taken() -> None:
     labels[10:70, 140:190] = OBSTACLE
     labels[15:65, 145:185] = FREE  # a closed 0.8 x 1.0 m box in the east room: free inside, but enclosed
     nav = Navigator(NavigatorParams(), GridPlanner(), DynamicWindow(), [(3.3, 0.8), B])
-    _, steps = drive(nav, labels, seconds=0.1)
+    retry_s = NavigatorParams().retry_after_s
+    _, steps = drive(nav, labels, seconds=retry_s + 2 * DT)
     assert steps[0].state == "blocked" and "unreachable" in steps[0].reason
     assert steps[0].goal.x_m == 3.3 and steps[0].command.v_m_s == 0.0
-    assert steps[1].state == "planning" and (steps[1].goal.x_m, steps[1].goal.y_m) == B
+    # braking in place until the retry time, then the next goal
+    waiting = [k for k, s in enumerate(steps) if s.state == "waiting"]
+    assert waiting == list(range(1, len(waiting) + 1)) and len(waiting) * DT == pytest.approx(retry_s, abs=1.01 * DT)
+    after = steps[len(waiting) + 1]
+    assert after.state == "planning" and (after.goal.x_m, after.goal.y_m) == B
 
 
 def test_a_goal_not_reached_in_time_is_given_up() -> None:
@@ -107,7 +119,7 @@ def test_a_goal_not_reached_in_time_is_given_up() -> None:
                          stop_on=("blocked",))
     assert steps[-1].state == "blocked" and "not reached within 6 s" in steps[-1].reason
     assert (steps[-1].goal.x_m, steps[-1].goal.y_m) == B
-    assert all(p.x_m < 2.05 - DwaParams().robot_radius_m for p in poses)  # it stayed on its side of the door
+    assert all(p.x_m < 2.05 - DwaParams().footprint.front_m for p in poses)  # it stayed on its side of the door
 
 
 def test_replans_when_the_map_blocks_the_path_and_not_for_a_change_elsewhere() -> None:
@@ -165,15 +177,79 @@ def test_a_robot_that_does_not_move_backs_off_and_remembers_where_it_stalled() -
     assert states[-1] == "recovering"
     assert (len(states) - 1) * period_s == pytest.approx(NavigatorParams().stall_time_s, abs=period_s)
     assert step.command.v_m_s < 0 and step.command.omega_rad_s == 0.0
-    ahead = DwaParams().robot_radius_m + NavigatorParams().blocked_margin_m
+    ahead = DwaParams().footprint.front_m + NavigatorParams().blocked_margin_m
     assert nav.blocked_xy == pytest.approx(np.array([[A[0] + ahead * math.cos(0.5), A[1] + ahead * math.sin(0.5)]]))
-    # backing off for backoff_s, then planning again, around the blocked point
+    # backing off for backoff_s (the pose going back with the commands), then planning again, round the blocked point
     t0 = len(states) * period_s
-    backing = [nav.command(t0 + k * DT, pose, (0.0, 0.0), labels, GEOMETRY, boundary_xy(labels)).state
-               for k in range(int(round(NavigatorParams().backoff_s / DT)) - 1)]
-    assert set(backing) == {"recovering"}
+    backed_m = 0.0
+    for k in range(int(round(NavigatorParams().backoff_s / DT)) - 1):
+        step = nav.command(t0 + k * DT, pose, (0.0, 0.0), labels, GEOMETRY, boundary_xy(labels))
+        assert step.state == "recovering" and step.command.v_m_s == NavigatorParams().backoff_v_m_s
+        backed_m -= step.command.v_m_s * DT
+        pose = Pose2D(A[0] - backed_m * math.cos(0.5), A[1] - backed_m * math.sin(0.5), 0.5)
     step = nav.command(t0 + 2.0, pose, (0.0, 0.0), labels, GEOMETRY, boundary_xy(labels))
     assert step.state == "planning" and step.path is not None
+    # the first plan ran 0.12 m from where the robot stalled; the new one keeps the planner's inflation distance
+    w = step.path.waypoints_xy_m
+    t = np.linspace(0.0, 1.0, 200)[:, None, None]
+    along = (w[:-1] + t * (w[1:] - w[:-1])).reshape(-1, 2)
+    assert np.min(np.linalg.norm(along - nav.blocked_xy[0], axis=1)) >= PlannerParams().inflation_m
+
+
+def test_the_back_off_stops_where_the_way_back_is_blocked_and_a_second_stall_gives_the_goal_up() -> None:
+    nav = goal_pairs()
+    labels = two_rooms()
+    pose = Pose2D(*A, 0.0)
+    fp = DwaParams().footprint
+    # a desk leg 3 cm behind where the back-off would take the rear after 12 cm: reversing must stop short of it
+    leg = np.array([[A[0] - fp.rear_m - 0.12 - NavigatorParams().backoff_gap_m - 0.03, A[1]]])
+    obstacles = np.vstack([boundary_xy(labels), leg])
+    t, step = 0.0, None
+    while step is None or step.state != "recovering":  # pressed against something invisible: a stall
+        step = nav.command(t, pose, (0.0, 0.0), labels, GEOMETRY, obstacles)
+        t += DT
+    assert t == pytest.approx(NavigatorParams().stall_time_s, abs=2 * DT)
+    backed_m = 0.0
+    while step.state == "recovering":
+        if step.command.v_m_s < 0:
+            backed_m += -step.command.v_m_s * DT
+            pose = Pose2D(A[0] - backed_m, A[1], 0.0)
+        step = nav.command(t, pose, (step.command.v_m_s, 0.0), labels, GEOMETRY, obstacles)
+        t += DT
+    # stopped before the rear came within the margin of the leg, after most of the free way
+    assert 0.12 - DwaParams().path_step_m <= backed_m <= 0.12 + 0.03, backed_m
+    assert body_clearance_m(pose, labels) > 0 and pose.x_m - fp.rear_m - leg[0, 0] > NavigatorParams().backoff_gap_m
+    # stalled again (still not moving): the goal is given up, and the next one taken after the retry time
+    while step.state not in ("blocked",):
+        step = nav.command(t, pose, (0.0, 0.0), labels, GEOMETRY, obstacles)
+        t += DT
+    assert "stalled 2 times" in step.reason and (step.goal.x_m, step.goal.y_m) == B
+
+
+def test_a_robot_held_still_by_the_map_is_no_obstacle_for_dwa_but_the_spot_is_avoided() -> None:
+    # the body boxed in by map points 4 cm off all round (inside DWA's margin): DWA finds no motion, the robot stalls
+    nav = goal_pairs()
+    labels = two_rooms()
+    fp = DwaParams().footprint
+    gap = 0.04
+    xs = np.arange(-fp.rear_m - gap, fp.front_m + gap + 1e-9, 0.01)
+    ys = np.arange(-fp.half_width_m - gap, fp.half_width_m + gap + 1e-9, 0.01)
+    box = np.vstack([np.column_stack([xs, np.full_like(xs, ys[0])]), np.column_stack([xs, np.full_like(xs, ys[-1])]),
+                     np.column_stack([np.full_like(ys, xs[0]), ys]), np.column_stack([np.full_like(ys, xs[-1]), ys])])
+    obstacles = np.vstack([boundary_xy(labels), box + A])
+    t, step = 0.0, None
+    while step is None or step.state != "recovering":
+        step = nav.command(t, Pose2D(*A, 0.0), (0.0, 0.0), labels, GEOMETRY, obstacles)
+        assert step.state == "recovering" or step.command.v_m_s < 1e-9  # DWA held it
+        t += DT
+    assert len(nav.blocked_xy) == 0  # not pushing against anything: no obstacle for DWA
+    assert nav.avoided_xy == pytest.approx(np.array([[A[0] + fp.front_m + NavigatorParams().blocked_margin_m, A[1]]]))
+
+
+def test_a_listed_goal_the_robot_stands_at_is_passed_over() -> None:
+    nav = Navigator(NavigatorParams(), GridPlanner(), DynamicWindow(), [A, B])
+    step = nav.command(0.0, Pose2D(*A, 0.0), (0.0, 0.0), two_rooms(), GEOMETRY, boundary_xy(two_rooms()))
+    assert step.state == "planning" and (step.goal.x_m, step.goal.y_m) == B
 
 
 def test_a_half_turn_in_place_is_not_a_stall() -> None:

@@ -13,7 +13,7 @@ from rigbench.algorithms.navigation.navigator import Navigator, NavigatorParams
 from rigbench.algorithms.navigation.node import NavNode, NavNodeParams
 from rigbench.algorithms.navigation.planner import GridPlanner, PlannerParams
 from rigbench.algorithms.slam.pipeline import NodeOutput
-from rigbench.algorithms.slam.types import FREE, UNKNOWN, GridGeometry
+from rigbench.algorithms.slam.types import FREE, OBSTACLE, UNKNOWN, GridGeometry
 from rigbench.algorithms.types import Pose2D
 
 
@@ -57,3 +57,52 @@ def test_the_grid_is_padded_with_unknown_to_hold_the_goals() -> None:
     r, c = grown.cell_of(0.05, 0.05)
     assert padded[r, c] == FREE and padded[grown.cell_of(4.0, -3.0)] == UNKNOWN
     assert np.count_nonzero(padded == FREE) == 400  # every mapped cell kept, in place
+
+
+def test_the_floor_under_the_body_at_the_keyframes_is_free_for_the_planner() -> None:
+    n = node()
+    geometry = GridGeometry(0.02, (-1.0, -1.0), (100, 100))
+    labels = np.full((100, 100), FREE, np.int8)
+    labels[48:52, 30:70] = OBSTACLE  # a false obstacle across y = 0, x in [-0.4, 0.4]
+    labels[90:95, 10:15] = OBSTACLE  # a real one far from the robot
+    poses = np.array([[-0.3, 0.0, 0.0], [0.2, 0.0, 0.3]])
+    cleared = n._cleared(labels, geometry, poses)
+    fp = n.navigator.dwa.params.footprint
+    under = np.zeros(labels.shape, bool)
+    under[fp.cells(poses, geometry)] = True
+    assert np.all(cleared[under] == FREE) and np.count_nonzero(labels[under] == OBSTACLE) > 20
+    assert np.array_equal(cleared[~under], labels[~under])  # nothing else changed
+    # after a relaxation the keyframes moved: the swept cells follow them, the old ones are no longer cleared
+    moved = poses + np.array([0.0, 0.5, 0.0])
+    again = n._cleared(labels, geometry, moved)
+    assert np.count_nonzero(again == OBSTACLE) == np.count_nonzero(labels == OBSTACLE)
+    # a new keyframe adds its own cells
+    grown = n._cleared(labels, geometry, np.vstack([moved, [[0.0, 0.0, 0.0]]]))
+    assert grown[geometry.cell_of(0.0, 0.0)] == FREE and grown[geometry.cell_of(-0.3, 0.0)] == OBSTACLE
+
+
+def test_dwa_s_map_is_fused_in_the_odometry_frame_and_placed_at_the_slam_pose() -> None:
+    from types import SimpleNamespace
+
+    from rigbench.algorithms.slam.types import LocalMap, SlamOutput
+
+    n = node()
+    local_geometry = GridGeometry(0.01, (0.0, -0.5), (100, 160))  # x 0 .. 1.6 m ahead, y +-0.5 m
+    llr = np.full(local_geometry.shape, 5.0, np.float32)  # seen free ...
+    llr[45:55, 95:105] = -5.0  # ... but for a 10 cm obstacle 1.0 m ahead of the keyframe
+    seen = LocalMap(local_geometry, llr)
+    nothing = LocalMap(local_geometry, np.full(local_geometry.shape, np.nan, np.float32))
+    global_map = SimpleNamespace(labels=lambda: np.full((50, 50), FREE, np.int8),
+                                 geometry=GridGeometry(0.1, (-2.0, -2.0), (50, 50)))
+    # The odometry went straight 0.5 m; a (wrong) closure bent the first keyframe's SLAM pose 0.3 m to the left.
+    odoms = [Pose2D(0.0, 0.0, 0.0), Pose2D(0.5, 0.0, 0.0)]
+    slam_poses = np.array([[0.0, 0.3, 0.0], [0.5, 0.0, 0.0]])
+    for k, (odom, local) in enumerate(zip(odoms, (seen, nothing))):
+        backend = SlamOutput(float(k), k, slam_poses[:k + 1])
+        n.observe(NodeOutput(float(k), {"p": backend}, {"floor": global_map}, {"floor": local}, "p", k,
+                             Pose2D(*slam_poses[k]), odom))
+    obstacles = n._obstacles_xy
+    assert len(obstacles)
+    centre = obstacles.mean(axis=0)
+    # 0.5 m ahead of the robot, where the odometry says it is; the SLAM poses would have put it at y = 0.3
+    assert centre == pytest.approx([1.0, 0.0], abs=0.03)
