@@ -35,9 +35,9 @@ Decisions (where Fox et al. or paper 004 leave it open):
   curvature; the arcs' safety is step 3's.
 - A turn in place sweeps the body about the axle. Fox et al.'s disc robot could always turn; this one cannot beside
   a desk leg, so the turn is checked like an arc and earns no dist (see the note in `plan`).
-- Room to turn (not in Fox et al.): the rectangle lets the robot skim a wall with its side 5 cm off, where the old
-  disc kept it 12 cm off; skimming the wall into a doorway it then overshot, and could turn neither way (the front
-  corner into the wall ahead, the rear one into the wall beside it). Arcs that keep the axle farther from obstacle
+- Room to turn (not in Fox et al.): the rectangle lets the robot skim a wall with its side one margin off (5 cm in
+  the first version), where the old disc kept it 12 cm off; skimming the wall into a doorway it then overshot, and
+  could turn neither way (the front corner into the wall ahead, the rear one into the wall beside it). Arcs that keep the axle farther from obstacle
   points, up to where a turn in place is free, score higher; like the other terms it only ranks admissible arcs.
 - Fox smooths the objective over velocity space; the window here spans two acceleration steps of one 50 ms period
   (0.03 m/s x 10 deg/s), too narrow for smoothing to change the choice, so it is left out.
