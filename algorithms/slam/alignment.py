@@ -84,6 +84,12 @@ class Alignment:
     converged: bool
     reason: str = ""
 
+    @property
+    def fitness_refused(self) -> bool:
+        """Refused after ICP ran (too little of the contours agree): evidence that the two maps show different
+        places, unlike a refusal before ICP (too few points, a slide unobservable), which measures nothing."""
+        return not self.converged and math.isfinite(self.rmse_m)
+
 
 @dataclass(frozen=True, slots=True)
 class FlowParams:

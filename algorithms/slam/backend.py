@@ -28,11 +28,29 @@ Decisions (the paper is silent on them):
   0.3 m/s of an exploring Pioneer; the 7-vertex window of a closure then spans about a metre, a desk's length.
 - alpha = the retrieval threshold (8 grey levels): a new vertex as soon as the view no longer looks like the last
   vertex's place (turning in place, a door opening), so that no place goes unrecorded between two vertices.
-- A same-direction closure whose ICP is refused is kept, not dropped, with loose sigmas (source "appearance":
-  relative identity, 0.15 m = beta and 10 deg = an eighth of the 80 deg field of view that still looks alike): the
-  7 x 7 check already accepted the place, the Cauchy kernel of the loop edges bounds the harm of a wrong one, and
-  a corridor (where ICP is refused as degenerate) is where the drift along the corridor most needs a constraint.
-  An opposite pass whose flow fails is kept the same way, with relative heading 180 deg.
+- Verification before a closure enters the graph (`verify_closures`, ours, off by default). A detected closure whose
+  metric check contradicts it is refused: ICP that ran and found the two contours disagree (fitness refusal), or an
+  opposite pass where no camera pair tracks (LK finds none of the earlier image's corners in the current one). Without
+  it, 7 of the 8 closures kept unmeasured in those two cases in nav/goal_pairs (seed 0) joined places 0.75 - 4.6 m
+  apart or at the wrong heading, and 2 of 2 in slam/manual_loop. A check that could not run (too few contour points:
+  the near floor camera in open floor sees no obstacle; a slide unobservable along a corridor) measures nothing, so
+  the closure is kept with loose sigmas (source "appearance": relative identity, 0.15 m = beta and 10 deg = an eighth
+  of the 80 deg field of view that still looks alike), as every closure is with verification off (the paper's method:
+  the 7 x 7 check accepts the place, the Cauchy kernel of the loop edges bounds the harm of a wrong one). Measured
+  (2026-12-24, seed 0 unless said): closure precision rises (slam/manual_loop 0.83 to 0.85; nav/goal_pairs 0.62 to
+  1.0), but ATE does not fall (manual_loop 5.3 to 5.8 cm; goal_pairs, closed loop, 0.12 to 0.23 m, and seed 1 0.06 to
+  0.36 m, where the one closure the robot's new path made was wrong) and navigation did worse (goal_pairs seed 0: 4
+  collisions and 81 give-ups against 0 and 2; seed 1: 2 goals reached against 4). A closed loop's runs part ways at
+  the first closure refused, so two seeds do not settle it; it stays off until they do.
+- A gate against the graph (`loop_gate_chi2`, with verification on; off by default): the closure's measurement against
+  the graph's current estimate of that relative pose, whose covariance (pose_graph.py, from the joint marginal) says
+  how far the odometry may have drifted since; a squared Mahalanobis distance over a chi-square quantile is refused.
+  Measured at 16.27 (3 degrees of freedom, 0.999): it refused every closure of slam/manual_loop (seed 0) that joined
+  the mirrored desk row 2.8 - 4.9 m away (9 of 63) and none of the 52 right ones, but in nav/goal_pairs (seed 1) also
+  five right closures in a row after a 27 m excursion. The odometry sigmas grow as a random walk (sqrt of the path)
+  while the wheels' scale errors make the heading drift grow with the path itself, so far from the last closure the
+  marginals understate the drift. The Cauchy kernel of the loop edges bounds what a wrong closure does instead.
+- The price of verification is counted: the scorer reports how many refused closures were true revisits.
 - Opposite passes: relative position (0, 0) with beta's sigma (the appearance says "same place" only to within a
   keyframe spacing), heading 180 deg + the flow's angle with a 2 deg sigma (LK's sub-pixel mean over ~100 tracks at
   fx ~ 95 px of the stored images is far finer; the sigma covers the parallax of nearby objects that the
@@ -64,7 +82,14 @@ from rigbench.algorithms.slam.alignment import (
 from rigbench.algorithms.slam.loop_closure import LoopCandidate, LoopClosureDetector, LoopClosureParams
 from rigbench.algorithms.slam.pose_graph import Edge, OdometryNoise, PoseGraph, PoseGraphParams, Sigmas
 from rigbench.algorithms.slam.signature import DEFAULT_BINS, emd_gl, place_signature
-from rigbench.algorithms.slam.types import LocalMap, LoopClosure, SlamInputError, SlamOutput, Vertex
+from rigbench.algorithms.slam.types import (
+    LocalMap,
+    LoopClosure,
+    RejectedClosure,
+    SlamInputError,
+    SlamOutput,
+    Vertex,
+)
 from rigbench.algorithms.types import Pose2D
 
 _LOOP = LoopClosureParams()
@@ -101,10 +126,18 @@ class SlamParams:
     icp_min_fitness: float = _ALIGN.min_fitness
     icp_min_normal_spread: float = _ALIGN.min_normal_spread
     stored_image_scale: float = 0.5
+    # Verification of a detected closure before it enters the graph (module docstring): drop one whose metric check
+    # contradicts it; with loop_gate_chi2 > 0 also one whose measurement lies beyond that squared Mahalanobis
+    # distance from the graph's estimate (16.27: the chi-square quantile of 3 degrees of freedom at 0.999). Both off
+    # by default: the module docstring says what they did on the runs measured.
+    verify_closures: bool = False
+    loop_gate_chi2: float = 0.0
 
     def __post_init__(self) -> None:
         if not (self.beta_m > 0 and self.alpha_gl > 0):
             raise SlamInputError(f"beta_m and alpha_gl must be positive, got {self.beta_m}, {self.alpha_gl}")
+        if not (math.isfinite(self.loop_gate_chi2) and self.loop_gate_chi2 >= 0):
+            raise SlamInputError(f"loop_gate_chi2 must be >= 0 (0: no gate), got {self.loop_gate_chi2}")
         if not 0 < self.stored_image_scale <= 1:
             raise SlamInputError(f"stored_image_scale must lie in (0, 1], got {self.stored_image_scale}")
         sigmas = (self.icp_sigma_xy_m, self.icp_sigma_theta_deg, self.flow_sigma_xy_m, self.flow_sigma_theta_deg,
@@ -181,6 +214,7 @@ class SlamBackend:
         self._graph: PoseGraph | None = None
         self._vertices: list[Vertex] = []
         self._closures: list[LoopClosure] = []
+        self._rejected: list[RejectedClosure] = []
         self._poses = np.zeros((0, 3))  # replaced, never written in place: outputs already handed out stay valid
         self._stamps_s = np.zeros(0)
         self._relaxed_count = 0  # vertices covered by the last relaxation
@@ -235,19 +269,30 @@ class SlamBackend:
         if not self._vertex_due(signature):
             return self._output(stamp_s, None, (), False)
         index = self._add_vertex(stamp_s, odom, images, signature, local_map)
-        closures: tuple[LoopClosure, ...] = ()
+        accepted: list[LoopClosure] = []
+        rejected: list[RejectedClosure] = []
         relaxed = False
         if self._params.loop_closure:
-            closures = tuple(self._measure(c) for c in self._detector.add(index, signature))
-            for closure in closures:
+            for candidate in self._detector.add(index, signature):
+                closure, contradiction = self._measure(candidate)
                 sigmas = self._params.sigmas(closure.source)
+                reason = contradiction if self._params.verify_closures else None
+                if reason is None and self._params.verify_closures and self._params.loop_gate_chi2 > 0:
+                    chi2 = self._graph.loop_chi2(closure.previous, closure.current, closure.relative, sigmas)
+                    if chi2 > self._params.loop_gate_chi2:
+                        reason = f"chi2 {chi2:.1f} against the graph > {self._params.loop_gate_chi2}"
+                if reason is not None:
+                    rejected.append(RejectedClosure(closure, reason))
+                    continue
                 self._graph.add_loop(closure.previous, closure.current, closure.relative, sigmas)
-            if closures:
-                self._closures.extend(closures)
+                accepted.append(closure)
+            self._rejected.extend(rejected)
+            if accepted:
+                self._closures.extend(accepted)
                 self._poses = self._graph.relax()
                 self._relaxed_count = len(self._poses)
                 relaxed = True
-        return self._output(stamp_s, index, closures, relaxed)
+        return self._output(stamp_s, index, tuple(accepted), relaxed, tuple(rejected))
 
     def _check_tick(self, stamp_s: float, odom: Pose2D) -> None:
         if not math.isfinite(stamp_s) or stamp_s < self._last_stamp_s:
@@ -313,26 +358,31 @@ class SlamBackend:
             pose = compose_xyt(self._poses[anchor], xyt(between(self._vertices[anchor].odom, odom)))
         self._poses = np.vstack([self._poses, pose])
 
-    def _measure(self, candidate: LoopCandidate) -> LoopClosure:
-        """The loop edge of an accepted candidate: its relative pose and how it was measured."""
+    def _measure(self, candidate: LoopCandidate) -> tuple[LoopClosure, str | None]:
+        """The loop edge of an accepted candidate (its relative pose and how it was measured), and why the
+        measurement contradicts the candidate (None: it does not, or it could not be made)."""
         current, previous = self._vertices[candidate.current], self._vertices[candidate.previous]
         if candidate.heading_deg == 0:
             if current.local_map is not None and previous.local_map is not None:
                 result = align_local_maps(current.local_map, previous.local_map, self._alignment)
                 if result.converged:
-                    return self._closure(candidate, result.relative, "icp")
-            return self._closure(candidate, Pose2D(0.0, 0.0, 0.0), "appearance")
+                    return self._closure(candidate, result.relative, "icp"), None
+                if result.fitness_refused:
+                    return (self._closure(candidate, Pose2D(0.0, 0.0, 0.0), "appearance"),
+                            f"the local maps do not align: {result.reason}")
+            return self._closure(candidate, Pose2D(0.0, 0.0, 0.0), "appearance"), None
         n = len(current.images)
         fx_px = self._fx_px * self._params.stored_image_scale
         flows = [mean_horizontal_flow(previous.images[(k + n // 2) % n], current.images[k], fx_px, self._flow)
                  for k in range(n)]
         tracked = [f for f in flows if f.ok]
         if not tracked:
-            return self._closure(candidate, Pose2D(0.0, 0.0, math.pi), "appearance")
+            return (self._closure(candidate, Pose2D(0.0, 0.0, math.pi), "appearance"),
+                    f"no opposite camera pair tracks (tracks: {[f.tracks for f in flows]})")
         # Every horizontal camera sees the same yaw as the same shift: the pairs' means pooled by their tracks.
         mean_dx_px = sum(f.mean_dx_px * f.tracks for f in tracked) / sum(f.tracks for f in tracked)
         dtheta = math.atan(mean_dx_px / fx_px)
-        return self._closure(candidate, Pose2D(0.0, 0.0, math.remainder(math.pi + dtheta, math.tau)), "flow")
+        return self._closure(candidate, Pose2D(0.0, 0.0, math.remainder(math.pi + dtheta, math.tau)), "flow"), None
 
     @staticmethod
     def _closure(candidate: LoopCandidate, relative: Pose2D, source: str) -> LoopClosure:
@@ -340,7 +390,8 @@ class SlamBackend:
                            heading_deg=candidate.heading_deg, diagonal_max=candidate.diagonal_max, source=source)
 
     def _output(self, stamp_s: float, keyframe: int | None, closures: tuple[LoopClosure, ...],
-                relaxed: bool) -> SlamOutput:
+                relaxed: bool, rejected: tuple[RejectedClosure, ...] = ()) -> SlamOutput:
         self._poses.setflags(write=False)
         return SlamOutput(stamp_s=stamp_s, keyframe=keyframe, poses=self._poses, closures=closures, relaxed=relaxed,
+                          rejected=rejected,
                           stamps_s=self._stamps_s)

@@ -164,6 +164,33 @@ class PoseGraph:
         self._graph.add(gtsam.BetweenFactorPose2(i, j, _pose2(rel), noise))
         self._edges.append(Edge(i, j, rel, tuple(map(float, sigmas)), "loop"))
 
+    def relative_covariance(self, i: int, j: int) -> npt.NDArray[np.float64]:
+        """(3, 3) covariance of the graph's current estimate of the pose of j in the frame of i, in the tangent space
+        of that relative pose (x, y, theta), from the joint marginal of i and j.
+
+        With T = X_i^-1 X_j and GTSAM's right perturbations X <- X Exp(d), d_T = A d_i + d_j with A = -Ad(T^-1), so
+        S_T = A S_ii A' + S_jj + A S_ij + S_ji A'.
+        """
+        self._check_vertex(i, "relative covariance's first")
+        self._check_vertex(j, "relative covariance's second")
+        if i == j:
+            raise SlamInputError(f"a relative covariance needs two different vertices, got {i} twice")
+        T_i_j = self._values.atPose2(i).between(self._values.atPose2(j))
+        joint = gtsam.Marginals(self._graph, self._values).jointMarginalCovariance(gtsam.KeyVector([i, j]))
+        A = -T_i_j.inverse().AdjointMap()
+        S_ii, S_ij, S_jj = joint.at(i, i), joint.at(i, j), joint.at(j, j)
+        cov = A @ S_ii @ A.T + S_jj + A @ S_ij + S_ij.T @ A.T
+        return 0.5 * (cov + cov.T)
+
+    def loop_chi2(self, i: int, j: int, rel: Pose2D, sigmas: Sigmas) -> float:
+        """The squared Mahalanobis distance of a loop measurement (`rel`: the pose of j in the frame of i, with
+        `sigmas`) from the graph's current estimate of that relative pose, before the edge is added: the residual
+        Log(rel^-1 T), which BetweenFactorPose2 whitens, against relative_covariance(i, j) + diag(sigmas)^2."""
+        cov = self.relative_covariance(i, j) + np.diag(np.square(_diagonal(sigmas).sigmas()))
+        T_i_j = self._values.atPose2(i).between(self._values.atPose2(j))
+        residual = gtsam.Pose2.Logmap(_pose2(rel).between(T_i_j))
+        return float(residual @ np.linalg.solve(cov, residual))
+
     def estimate(self) -> npt.NDArray[np.float64]:
         """(N, 3) x_m, y_m, theta_rad of every vertex in the map frame, vertex order."""
         return gtsam.utilities.extractPose2(self._values)  # Values iterate in key order: 0..N-1

@@ -104,6 +104,15 @@ class LoopClosure:
     source: Literal["icp", "flow", "appearance"] = "icp"
 
 
+@dataclass(frozen=True, slots=True)
+class RejectedClosure:
+    """A closure the detector accepted and the back end's verification refused (backend.py): never added to the
+    graph. reason: why, in words (the metric check that contradicted it, or the gate against the graph)."""
+
+    closure: LoopClosure
+    reason: str
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class SlamOutput:
     """What the SLAM node says at one tick.
@@ -111,7 +120,8 @@ class SlamOutput:
     keyframe: the index of the vertex added at this tick, or None.
     poses: (N, 3) x, y, theta of every vertex in the map frame after the latest relaxation (odometry-chained for
     vertices added since).
-    closures: loop closures accepted at this tick.
+    closures: loop closures accepted at this tick (added to the graph).
+    rejected: closures the detector accepted at this tick and the verification refused.
     relaxed: the pose graph was relaxed at this tick (the global map re-anchored).
     """
 
@@ -121,3 +131,4 @@ class SlamOutput:
     closures: tuple[LoopClosure, ...] = ()
     relaxed: bool = False
     stamps_s: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    rejected: tuple[RejectedClosure, ...] = ()

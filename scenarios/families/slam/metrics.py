@@ -27,6 +27,10 @@ def _per_backend() -> tuple[MetricDef, ...]:
             out.append(MetricDef(f"true_revisit_events_{b}", "both", "1", f"true revisit events of the {b} back end"))
             out.append(MetricDef(f"lc_precision_{b}", "lower", "1",
                                  f"fraction of the {b} back end's closures that are true revisits"))
+            out.append(MetricDef(f"lc_rejected_{b}", "both", "1",
+                                 f"closures the {b} back end detected and its verification refused"))
+            out.append(MetricDef(f"lc_rejected_true_{b}", "higher", "1",
+                                 f"refused closures of the {b} back end that were true revisits"))
     return tuple(out)
 
 

@@ -31,6 +31,7 @@ class SlamViews:
         self._true_logged = False
         self._keyframes = 0
         self._closures: list[Any] = []
+        self._rejected: list[Any] = []
 
     def views(self) -> list[Any]:
         maps = [rrb.Spatial2DView(name=f"global map ({c})", origin=f"/slam/map/{c}") for c in self.floor]
@@ -67,6 +68,11 @@ class SlamViews:
                 rec.log("/world/slam/closures", rr.LineStrips3D(
                     [[[*poses[c.current, :2], 0.03], [*poses[c.previous, :2], 0.03]] for c in closures],
                     colors=[[220, 30, 30]], radii=0.015))
+            self._rejected.extend(r.closure for r in out.rejected)
+            if self._rejected:  # detected, refused by the back end's verification: thin, grey
+                rec.log("/world/slam/rejected_closures", rr.LineStrips3D(
+                    [[[*poses[c.current, :2], 0.03], [*poses[c.previous, :2], 0.03]] for c in self._rejected],
+                    colors=[[150, 150, 150]], radii=0.006))
             if self._keyframes % MAP_EVERY_KEYFRAMES == 1 or out.relaxed:
                 for name, m in node.maps.items():
                     rec.log(f"/slam/map/{name}", rr.Image(label_image(m.labels())))

@@ -33,8 +33,13 @@ from rigbench.algorithms.types import Observation, Pose2D
 from rigbench.scenarios.context import RunContext
 from rigbench.scenarios.families.common.trajectory import path_length_m
 from rigbench.scenarios.families.slam.host import SlamHostOutput
-from rigbench.scenarios.families.slam.loop_metrics import (checkpoint_errors, checkpoint_metric_values,
-                                                           loop_closure_scores, loop_metric_values)
+from rigbench.scenarios.families.slam.loop_metrics import (
+    checkpoint_errors,
+    checkpoint_metric_values,
+    closures_correct,
+    loop_closure_scores,
+    loop_metric_values,
+)
 from rigbench.scenarios.families.slam.map_io import write_run_map
 from rigbench.scenarios.families.slam.map_metrics import labels_in_world, map_metric_values, map_scores
 from rigbench.scenarios.families.slam.trajectory_io import planar_errors
@@ -66,6 +71,7 @@ class _BackendTrack:
         self.true_xytheta: list[tuple[float, float, float]] = []
         self.poses = np.zeros((0, 3))
         self.closures: list[LoopClosure] = []
+        self.rejected: list[LoopClosure] = []  # detected, refused by the back end's verification
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Stamps, true poses and estimated poses of the vertices both know."""
@@ -80,6 +86,12 @@ class _BackendTrack:
         _, true, _ = self.arrays()
         return loop_closure_scores(true, [(c.current, c.previous, c.heading_deg) for c in self.closures
                                           if c.current < len(true)])
+
+    def rejected_true(self) -> int:
+        """How many of the refused closures the truth would have called correct (what verification cost)."""
+        _, true, _ = self.arrays()
+        pairs = [(c.current, c.previous, c.heading_deg) for c in self.rejected if c.current < len(true)]
+        return int(np.count_nonzero(closures_correct(true, pairs))) if pairs else 0
 
 
 class SlamScorer:
@@ -134,6 +146,7 @@ class SlamScorer:
                 track.true_xytheta.append((p.x_m, p.y_m, p.theta_rad))
             track.poses = out.poses
             track.closures.extend(out.closures)
+            track.rejected.extend(r.closure for r in out.rejected)
             if name == self.slam.primary and out.keyframe is not None and p is not None:
                 est = out.poses[out.keyframe]
                 series["slam_error_m"] = float(math.hypot(est[0] - p.x_m, est[1] - p.y_m))
@@ -181,6 +194,8 @@ class SlamScorer:
             metrics[f"ate_m_{name}"] = track.ate_m()
             if name != ODOMETRY_BACKEND:
                 metrics.update(loop_metric_values(track.loop_scores(), name))
+                metrics[f"lc_rejected_{name}"] = float(len(track.rejected))
+                metrics[f"lc_rejected_true_{name}"] = float(track.rejected_true())
         metrics.update(loop_metric_values(primary.loop_scores()))
         stamps, true, est = primary.arrays()
         errors = planar_errors(stamps, true, est)

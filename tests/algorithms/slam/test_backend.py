@@ -310,3 +310,49 @@ def test_bad_input_is_refused_with_what_was_expected():
         backend.step(4.0, Pose2D(3.0, 0.0, 0.0), (np.zeros((4, 4)), np.zeros((4, 4))), lambda: None)
     with pytest.raises(SlamInputError, match="finite"):
         backend.step(5.0, Pose2D(math.nan, 0.0, 0.0), None, lambda: None)
+
+
+def test_a_closure_whose_local_maps_do_not_align_is_refused(ticks):
+    # From the second lap on, the local maps are those of a place 1 m to the side of the truth: the same-direction
+    # revisits still look alike, but ICP finds the two contours disagree, which contradicts the place match.
+    second_lap_s = LAP_M / SPEED_M_S
+
+    def shifted(tick: Tick) -> LocalMap:
+        if tick.stamp_s < second_lap_s:
+            return planted_map(tick.truth)
+        x, y, th = tick.truth
+        return planted_map(np.array([x - math.sin(th), y + math.cos(th), th]))
+
+    def run_with(params: SlamParams) -> tuple[SlamBackend, list]:
+        backend = SlamBackend(params, FX_PX)
+        outputs = [backend.step(t.stamp_s, t.odom, t.images, lambda t=t: shifted(t)) for t in ticks]
+        return backend, outputs
+
+    backend, outputs = run_with(SlamParams(verify_closures=True))
+    refused = {(r.closure.current, r.closure.previous) for o in outputs for r in o.rejected
+               if r.closure.heading_deg == 0 and "do not align" in r.reason}
+    assert len(refused) >= 3
+    loop_edges = [(e.i, e.j) for e in backend.edges if e.kind == "loop"]
+    assert loop_edges == [(c.previous, c.current) for c in backend.closures]  # what ICP refused never reached it
+    assert {c.heading_deg for c in backend.closures} == {0, 180}  # the first lap's and the flow's still close
+    unverified, _ = run_with(SlamParams())  # the default: no verification
+    kept = {(c.current, c.previous) for c in unverified.closures if c.source == "appearance"}
+    assert refused <= kept  # the same candidates, kept unmeasured when not verified
+
+
+def test_a_closure_the_graph_cannot_explain_is_refused_by_the_gate(ticks):
+    # Halfway through the run the odometry jumps 1.5 m sideways (a planted kidnap its sigmas know nothing of): a
+    # revisit across the jump claims a relative pose some 1.5 m from the graph's estimate, dozens of sigmas away,
+    # while closures on one side of it agree with the graph.
+    jump_at = len(ticks) // 2
+    jump_s = ticks[jump_at].stamp_s
+    jumped = [t if k < jump_at else Tick(t.stamp_s, t.truth, Pose2D(t.odom.x_m, t.odom.y_m + 1.5, t.odom.theta_rad),
+                                         t.images) for k, t in enumerate(ticks)]
+    backend, _, outputs, _ = run(jumped, SlamParams(verify_closures=True, loop_gate_chi2=16.27))  # chi2(3), 0.999
+    stamp = [v.stamp_s for v in backend.vertices]
+    gated = [r.closure for o in outputs for r in o.rejected if "chi2" in r.reason]
+    assert len(gated) >= 5
+    assert all(stamp[c.previous] < jump_s <= stamp[c.current] for c in gated)  # only those across the jump
+    assert not any(stamp[c.previous] < jump_s <= stamp[c.current] for c in backend.closures)
+    ungated, _, _, _ = run(jumped, SlamParams(verify_closures=True))  # verified, no gate
+    assert any(stamp[c.previous] < jump_s <= stamp[c.current] for c in ungated.closures)

@@ -121,3 +121,67 @@ def test_bad_edges_are_refused():
     np.testing.assert_allclose(graph.relax(), [[1.0, 2.0, 0.5], [1.0 + 0.1 * math.cos(0.5), 2.0 + 0.1 * math.sin(0.5),
                                                 0.5]], atol=1e-9)
     assert [e.kind for e in graph.edges] == ["odometry"]
+
+
+def _compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    c, s = math.cos(a[2]), math.sin(a[2])
+    return np.array([a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], a[2] + b[2]])
+
+
+def _pose2_log(x: float, y: float, theta: float) -> np.ndarray:
+    """SE(2) Log (x, y, theta): the tangent vector GTSAM's Pose2.Logmap gives, written out."""
+    if abs(theta) < 1e-9:
+        return np.array([x, y, theta])
+    half = theta / 2.0
+    a = half / math.tan(half)
+    return np.array([a * x + half * y, -half * x + a * y, theta])
+
+
+def _pose2_exp(d: np.ndarray) -> np.ndarray:
+    """SE(2) Exp of a tangent vector (x, y, theta), as (x, y, theta)."""
+    x, y, theta = d
+    if abs(theta) < 1e-9:
+        return np.array([x, y, theta])
+    s, c = math.sin(theta), math.cos(theta)
+    return np.array([(s * x - (1 - c) * y) / theta, ((1 - c) * x + s * y) / theta, theta])
+
+
+def test_relative_covariance_matches_sampled_odometry_chains():
+    # Truth derived by sampling: a chain of three edges with a turn, each edge perturbed on the right by its own
+    # Gaussian noise, composed; the spread of the end pose relative to the start, in the tangent space of the
+    # noise-free relative pose, is the covariance the graph's marginals must give (to first order).
+    edges = [np.array([1.0, 0.0, math.pi / 2]), np.array([0.5, 0.2, 0.3]), np.array([0.8, -0.1, -0.4])]
+    sigmas = [(0.05, 0.02, 0.03), (0.02, 0.04, 0.02), (0.03, 0.03, 0.05)]
+    graph = PoseGraph(Pose2D(0.0, 0.0, 0.0))
+    for k, (e, s) in enumerate(zip(edges, sigmas)):
+        graph.add_odometry(k, k + 1, Pose2D(*e), s)
+    model = graph.relative_covariance(0, 3)
+    rng = np.random.default_rng(0)
+    mean = np.zeros(3)
+    for e in edges:
+        mean = _compose(mean, e)
+    samples = []
+    for _ in range(20000):
+        pose = np.zeros(3)
+        for e, s in zip(edges, sigmas):
+            d = rng.normal(0.0, s)
+            pose = _compose(_compose(pose, e), _pose2_exp(d))
+        c, sn = math.cos(mean[2]), math.sin(mean[2])
+        dx, dy = pose[0] - mean[0], pose[1] - mean[1]
+        samples.append(_pose2_log(c * dx + sn * dy, -sn * dx + c * dy, math.remainder(pose[2] - mean[2], math.tau)))
+    sampled = np.cov(np.array(samples), rowvar=False)
+    np.testing.assert_allclose(model, sampled, atol=0.1 * np.abs(sampled).max())
+    assert np.linalg.eigvalsh(model).min() > 0
+
+
+def test_loop_chi2_of_one_edge_is_the_offset_over_both_variances():
+    # One odometry edge 0 -> 1, measured again by a loop edge offset by 0.3 m along x: the residual is 0.3 m, the
+    # variance that of the odometry edge plus the loop edge's (plus the gauge prior's 1e-8, negligible).
+    graph = PoseGraph(Pose2D(0.0, 0.0, 0.0))
+    graph.add_odometry(0, 1, Pose2D(1.0, 0.0, 0.0), (0.1, 0.2, 0.05))
+    assert graph.loop_chi2(0, 1, Pose2D(1.3, 0.0, 0.0), (0.1, 0.1, 0.1)) == pytest.approx(0.09 / 0.02, rel=1e-3)
+    assert graph.loop_chi2(0, 1, Pose2D(1.0, 0.0, 0.0), (0.1, 0.1, 0.1)) == pytest.approx(0.0, abs=1e-12)
+    # A closure claiming the robot turned round where the chain says it did not: far beyond any gate.
+    assert graph.loop_chi2(0, 1, Pose2D(1.0, 0.0, math.pi), (0.1, 0.1, 0.1)) > 100
+    with pytest.raises(SlamInputError, match="two different vertices"):
+        graph.relative_covariance(1, 1)

@@ -7,12 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from rigbench.algorithms.slam.types import SlamInputError
+from rigbench.algorithms.slam.types import LoopClosure, SlamInputError
 from rigbench.algorithms.types import Pose2D
 from rigbench.scenarios.families.slam.loop_metrics import (checkpoint_errors, checkpoint_indices,
                                                            checkpoint_metric_values, closures_correct,
                                                            loop_closure_scores, loop_metric_values, revisit_events,
                                                            revisiting_vertices)
+from rigbench.scenarios.families.slam.scorer import _BackendTrack
 
 STEP_M = 0.15  # keyframe spacing of the planted passes
 
@@ -144,3 +145,17 @@ def test_checkpoint_errors_reject_mismatched_or_too_few_vertices() -> None:
         checkpoint_errors(truth[:5], truth[:5], np.eye(3), rng=np.random.default_rng(0))
     with pytest.raises(SlamInputError, match=r"\(N, 3\)"):
         loop_closure_scores(truth[:, :2], [])
+
+
+def test_the_scorer_counts_which_refused_closures_were_true_revisits() -> None:
+    # Three vertices: 2 revisits 0 (same place, same heading); 2 against 1 is 3 m away. The back end refused both:
+    # the scorer says one of the two was a true revisit (what the verification cost).
+    track = _BackendTrack()
+    track.stamps_s = [0.0, 1.0, 2.0]
+    track.true_xytheta = [(0.0, 0.0, 0.0), (3.0, 0.0, 0.0), (0.1, 0.0, 0.05)]
+    track.poses = np.zeros((3, 3))
+    same, elsewhere = (LoopClosure(2, k, Pose2D(0.0, 0.0, 0.0), 0, 1.0, "appearance") for k in (0, 1))
+    track.rejected = [same, elsewhere]
+    assert track.rejected_true() == 1
+    track.rejected = []
+    assert track.rejected_true() == 0
