@@ -214,7 +214,6 @@ class SlamBackend:
         self._graph: PoseGraph | None = None
         self._vertices: list[Vertex] = []
         self._closures: list[LoopClosure] = []
-        self._rejected: list[RejectedClosure] = []
         self._poses = np.zeros((0, 3))  # replaced, never written in place: outputs already handed out stay valid
         self._stamps_s = np.zeros(0)
         self._relaxed_count = 0  # vertices covered by the last relaxation
@@ -286,7 +285,6 @@ class SlamBackend:
                     continue
                 self._graph.add_loop(closure.previous, closure.current, closure.relative, sigmas)
                 accepted.append(closure)
-            self._rejected.extend(rejected)
             if accepted:
                 self._closures.extend(accepted)
                 self._poses = self._graph.relax()
