@@ -116,6 +116,23 @@ class FreeSpaceParams:
     # a flat floor mark a few (a 4 cm fleck 0.6 m ahead spans about 8), and one that slipped through the filters
     # above must not blank the floor behind it: chosen.
     occlusion_min_pixels: int = 12
+    # Per run as well (ours; off: it maps obstacles better and navigation on it collides, measured 2026-12-24 and
+    # written up in the README's findings): in every image column, each run of obstacle pixels (bottom to top, cells
+    # without evidence skipped) keeps only its foot (occlusion_band_m below), whatever the column holds, and a run
+    # with no floor pixel under it (cut by the bottom of the view) keeps nothing. A low obstacle fills too few rows
+    # for the column rule above (a chair's 6 cm base 3 m ahead: about 6), and its front face and top, projected onto
+    # the floor, land up to h / (h - z) as far away as they stand (camera height h, point height z): a radial streak
+    # behind it on the map, most of the far camera's false obstacles. An obstacle cut by the bottom of the view
+    # stands nearer than its lowest pixel (the far camera is blind within 0.6 m), so that pixel's floor point is not
+    # where it stands. The floor seen beyond a run keeps its evidence (the column rule still blanks what lies behind
+    # a tall obstacle). The streaks lie largely over the low obstacles' real footprints, which the foot alone leaves
+    # unknown, and DWA, which steers by obstacle cells, then found its way between the feet.
+    occlusion_per_run: bool = False
+    # How far beyond its foot a run keeps obstacle evidence, on the floor: the global map drops obstacle blobs
+    # narrower than 6 cm (OccupancyParams.min_obstacle_m), so a thinner band would be erased there; an obstacle at
+    # least this deep (a 5 cm leg: within a centimetre) holds the band inside its footprint. Beyond it, where a pixel
+    # spans more than the band, the run's lowest pixel is kept alone: chosen.
+    occlusion_band_m: float = 0.06
     kmeans_iterations: int = 5  # seeded with the current means, k-means settles in a few (or moves < 0.1 level)
     random_state: int = 0  # scikit-learn's fit of the first model
 
@@ -127,6 +144,8 @@ class FreeSpaceParams:
             raise SlamInputError(f"prior_free must be in (0, 1), got {self.prior_free}")
         if not 0.0 < self.mass_decay < 1.0:
             raise SlamInputError(f"mass_decay must be in (0, 1), got {self.mass_decay}")
+        if not self.occlusion_band_m >= 0.0:
+            raise SlamInputError(f"occlusion_band_m must be at least 0, got {self.occlusion_band_m}")
         if self.n_gaussians < 1:
             raise SlamInputError(f"n_gaussians must be at least 1, got {self.n_gaussians}")
         if not (0 < self.learn_width_fraction <= 1 and 0 < self.learn_height_fraction <= 1):
@@ -289,6 +308,13 @@ class FreeSpaceClassifier:
         self._lookup[inside] = pixel_of_cell
         self._cells_in_view = int(inside.sum())
         self._model: FloorModel | None = None
+        # Every pixel centre's floor point (base frame, NaN at and above the horizon): how far beyond its foot an
+        # obstacle pixel's floor point lies (_run_tops).
+        self._pixel_floor_m: npt.NDArray[np.float64] | None = None
+        if params.occlusion_per_run:
+            u, v = np.meshgrid(np.arange(intrinsics.width_px) + 0.5, np.arange(intrinsics.height_px) + 0.5)
+            xy, ahead = homography.back_project(np.stack([u.ravel(), v.ravel()], axis=1))
+            self._pixel_floor_m = np.where(ahead[:, None], xy, np.nan)
         # The pixels whose whole min_obstacle_px neighbourhood is sampled by some cell (far cells: several cells a
         # pixel); elsewhere (near cells: several pixels a cell, one sampled) a pixel opening would see gaps.
         k = params.min_obstacle_px
@@ -365,7 +391,54 @@ class FreeSpaceClassifier:
         foot[image.sum(axis=0) < self._params.occlusion_min_pixels] = -1  # too few to be a standing obstacle
         occluded = (rows < (foot - self._params.occlusion_tolerance_px)[None, :]).reshape(-1)
         occluded_px = np.append(occluded[self._pixels], False)  # the NaN sentinel is never occluded
+        if self._pixel_floor_m is not None:  # FreeSpaceParams.occlusion_per_run
+            occluded_px[:-1] |= self._run_tops(flat, mask[self._pixels], self._pixel_floor_m)
         flat[occluded_px[self._lookup]] = np.nan
+
+    def _run_tops(self, flat: npt.NDArray[np.float32], obstacle_px: npt.NDArray[np.bool_],
+                  pixel_floor_m: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
+        """Per pixel in view (self._pixels' order): an obstacle pixel whose floor point lies more than
+        occlusion_band_m beyond its run's foot (the run's lowest pixel, above the nearest floor pixel under it in its
+        image column), or with no floor pixel under it (FreeSpaceParams.occlusion_per_run).
+
+        The grid samples some pixels only (near cells span several pixels, and even far cells skip a pixel column
+        here and there), so the columns are first filled densely: every pixel takes the state (floor, obstacle) of
+        the nearest sampled pixel that has evidence. Below the view's near edge that is the bottom row's state, so
+        an obstacle cut by the bottom of the view has no floor under it.
+        """
+        n = len(self._pixels)
+        h, w = self._intrinsics.height_px, self._intrinsics.width_px
+        in_view = self._lookup < n
+        floor_px = np.zeros(n, bool)
+        floor_px[self._lookup[in_view & (flat > 0)]] = True
+        floor_px &= ~obstacle_px  # a pixel some of whose cells are obstacles is an obstacle pixel
+        known = obstacle_px | floor_px
+        if not known.any():
+            return np.zeros(n, bool)
+        sources = np.ones(h * w, np.uint8)
+        sources[self._pixels[known]] = 0
+        _, label = cv2.distanceTransformWithLabels(sources.reshape(h, w), cv2.DIST_L2, 3,
+                                                   labelType=cv2.DIST_LABEL_PIXEL)
+        # Labels number the source pixels 1.. in raster order, which is self._pixels' (sorted) order.
+        floor_dense = floor_px[known][label - 1]
+        rows = np.broadcast_to(np.arange(h)[:, None], (h, w))
+        floor_below = np.minimum.accumulate(np.where(floor_dense, rows, 2 * h)[::-1], axis=0)[::-1]
+        below = floor_below.reshape(-1)[self._pixels]
+        has_floor = below < h
+        foot = np.where(has_floor, (below - 1) * w + self._pixels % w, 0)  # the run's lowest pixel, dense
+        with np.errstate(invalid="ignore"):  # NaN: a foot above the horizon, not kept
+            beyond_m = np.linalg.norm(pixel_floor_m[self._pixels] - pixel_floor_m[foot], axis=1)
+            top = obstacle_px & ~(has_floor & (beyond_m <= self._params.occlusion_band_m))
+        # A run's lowest sampled pixel is its foot all the same, where the band holds no sample (far away, a pixel
+        # spans more than the band; or a pixel column the grid skips), as in the column rule: kept (a run is a
+        # column and the floor pixel under it).
+        runs = np.flatnonzero(obstacle_px & has_floor)
+        if len(runs):
+            key = (self._pixels[runs] % w) * (h + 1) + below[runs]
+            order = np.lexsort((-self._pixels[runs], key))  # per run, the lowest pixel (largest row) first
+            first = np.r_[True, key[order][1:] != key[order][:-1]]
+            top[runs[order[first]]] = False
+        return top
 
     def classify(self, image: npt.NDArray[np.uint8], *, update: bool = True) -> LocalMap:
         """The local map of one floor frame (learning the model first if there is none).

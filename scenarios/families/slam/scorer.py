@@ -49,18 +49,38 @@ from rigbench.sim.robot_spec import ROBOT_SPECS
 
 GRID_BAND_BOTTOM_M = 0.02
 GRID_BAND_MARGIN_M = 0.1
+# The truth grid's ring around the floor (true_grid): more than the 5 cm obstacle tolerance (map_metrics.TOL_M), so
+# a wall's foot mapped a few cm off finds the occupied ring within tolerance.
+FLOOR_MARGIN_M = 0.1
 EXPLORED_AT_S = 60.0
 COLLISION_GAP_S = 1.0
 CHECKPOINT_STREAM = 4004  # the checkpoints' random stream, beside the run's seed
 
 
 def true_grid(ctx: RunContext) -> OccupancyGrid:
-    """The simulator's occupancy grid of the scene at the map's resolution, over the scene's floor."""
+    """The simulator's occupancy grid of the scene at the map's resolution, over the scene's floor and a ring of
+    FLOOR_MARGIN_M around it, where everything off the floor counts as occupied.
+
+    The office's walls stand just off its floor plane (their inner faces are its edges, scenes/office.xml), so a grid
+    over the floor alone held no wall: a wall mapped a cell inside the floor counted as a false obstacle metres from
+    the nearest occupied cell, and the walls had no boundary to measure boundary errors against. Off the floor there
+    is nothing to stand on, so it is not free space, whatever stands there.
+    """
     robot = ROBOT_SPECS[ctx.spec.world.robot]
     world = ctx.world
-    return occupancy_grid(world.model, world.data, resolution_m=ctx.spec.slam.map_resolution_m,
+    floor = scene_floor_bounds(ctx.spec.world.scene)
+    bounds = None if floor is None else (floor[0] - FLOOR_MARGIN_M, floor[1] - FLOOR_MARGIN_M,
+                                         floor[2] + FLOOR_MARGIN_M, floor[3] + FLOOR_MARGIN_M)
+    grid = occupancy_grid(world.model, world.data, resolution_m=ctx.spec.slam.map_resolution_m,
                           z_band_m=(GRID_BAND_BOTTOM_M, robot.body_height_m + GRID_BAND_MARGIN_M),
-                          bounds_xy_m=scene_floor_bounds(ctx.spec.world.scene), robot_prefix=world.names.robot)
+                          bounds_xy_m=bounds, robot_prefix=world.names.robot)
+    if floor is None:
+        return grid
+    rows, cols = grid.occupied.shape
+    x = grid.origin_xy_m[0] + (np.arange(cols) + 0.5) * grid.resolution_m
+    y = grid.origin_xy_m[1] + (np.arange(rows) + 0.5) * grid.resolution_m
+    off_floor = ~(((y >= floor[1]) & (y <= floor[3]))[:, None] & ((x >= floor[0]) & (x <= floor[2]))[None, :])
+    return OccupancyGrid(grid.occupied | off_floor, grid.resolution_m, grid.origin_xy_m)
 
 
 class _BackendTrack:

@@ -156,6 +156,44 @@ def test_obstacles_occlude_the_floor_behind() -> None:
     assert np.mean(np.isfinite(mark.classify(floor_image("far", obstacle=flat)).llr)[behind]) >= 0.9
 
 
+def test_a_low_obstacle_is_kept_at_its_foot_only() -> None:
+    """A patch 1.5 - 1.8 m ahead fills fewer rows than the column rule needs (occlusion_min_pixels), as a chair's
+    6 cm base does: the per-run rule (occlusion_per_run, off by default) keeps its foot (occlusion_band_m) and blanks
+    the rest, which the column rule alone projects onto the floor as a streak; the floor beyond it stays free."""
+    obstacle = (1.5, 1.8, -0.3, 0.2)
+    image = floor_image("far", obstacle=obstacle)
+    per_run = FreeSpaceClassifier(homography("far"), intrinsics(),
+                                  replace(FreeSpaceParams.for_preset("far"), occlusion_per_run=True)).classify(image)
+    column_only = FreeSpaceClassifier(homography("far"), intrinsics(), FreeSpaceParams.for_preset("far")).classify(image)
+    centres = per_run.geometry.cell_centres_m()
+    x, y = centres[..., 0], centres[..., 1]
+    lane = (y > -0.2) & (y < 0.1)
+    nearest, upper, beyond = lane & (x > 1.5) & (x < 1.53), lane & (x > 1.62) & (x < 1.78), lane & (x > 1.9) & (x < 3.0)
+    assert np.mean(column_only.llr[upper] < 0) >= 0.9  # the column rule leaves the patch's upper rows (the streak)
+    seen = np.isfinite(per_run.llr)
+    assert (nearest & seen).sum() > 10 and np.mean(per_run.llr[nearest & seen] < 0) >= 0.9
+    assert np.mean(seen[upper]) <= 0.05
+    assert np.mean(per_run.llr[beyond] > 0) >= 0.95
+
+
+def test_an_obstacle_cut_by_the_bottom_of_the_view_gives_no_evidence() -> None:
+    """A patch from under the view's near edge (0.6 m) to 1.0 m: its foot is not seen (it stands nearer than the
+    lowest pixel), so none of its cells is an obstacle, where the column rule alone maps its lowest rows at 0.6 m. The
+    model is learned on a clear frame first, as the learning region lies under the patch."""
+    obstacle = (0.4, 1.0, -0.3, 0.2)
+    scores = {}
+    for per_run in (True, False):
+        classifier = FreeSpaceClassifier(homography("far"), intrinsics(),
+                                         replace(FreeSpaceParams.for_preset("far"), occlusion_per_run=per_run))
+        classifier.classify(floor_image("far"))
+        local = classifier.classify(floor_image("far", seed=1, obstacle=obstacle), update=False)
+        centres = local.geometry.cell_centres_m()
+        x, y = centres[..., 0], centres[..., 1]
+        scores[per_run] = np.count_nonzero(local.llr[(y > -0.2) & (y < 0.1) & (x < 0.98)] < 0)
+    assert scores[True] == 0
+    assert scores[False] > 50
+
+
 @pytest.mark.parametrize("preset", ["near", "far"])
 def test_cells_outside_the_view_are_nan(preset: str) -> None:
     params = replace(FreeSpaceParams.for_preset(preset), **PLAIN)
