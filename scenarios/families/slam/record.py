@@ -65,14 +65,10 @@ class SlamViews:
             self._closures.extend(out.closures)
             closures = self._closures
             if closures:
-                rec.log("/world/slam/closures", rr.LineStrips3D(
-                    [[[*poses[c.current, :2], 0.03], [*poses[c.previous, :2], 0.03]] for c in closures],
-                    colors=[[220, 30, 30]], radii=0.015))
+                rec.log("/world/slam/closures", _closure_strips(poses, closures, [220, 30, 30], 0.015))
             self._rejected.extend(r.closure for r in out.rejected)
             if self._rejected:  # detected, refused by the back end's verification: thin, grey
-                rec.log("/world/slam/rejected_closures", rr.LineStrips3D(
-                    [[[*poses[c.current, :2], 0.03], [*poses[c.previous, :2], 0.03]] for c in self._rejected],
-                    colors=[[150, 150, 150]], radii=0.006))
+                rec.log("/world/slam/rejected_closures", _closure_strips(poses, self._rejected, [150, 150, 150], 0.006))
             if self._keyframes % MAP_EVERY_KEYFRAMES == 1 or out.relaxed:
                 for name, m in node.maps.items():
                     rec.log(f"/slam/map/{name}", rr.Image(label_image(m.labels())))
@@ -85,3 +81,9 @@ class SlamViews:
             arcs = [np.c_[dwa.arcs_xy_m[k], np.full(dwa.arcs_xy_m.shape[1], 0.04)] for k in keep]
             colors = [[60, 160, 255] if dwa.admissible[k] else [150, 150, 150] for k in keep]
             rec.log("/world/nav/arcs", rr.LineStrips3D(arcs, colors=colors, radii=0.004))
+
+
+def _closure_strips(poses: np.ndarray, closures: list[Any], colour: list[int], radius_m: float) -> Any:
+    """One segment per closure between its two vertices at their current poses (they follow every relaxation)."""
+    return rr.LineStrips3D([[[*poses[c.current, :2], 0.03], [*poses[c.previous, :2], 0.03]] for c in closures],
+                           colors=[colour], radii=radius_m)
