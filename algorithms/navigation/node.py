@@ -29,6 +29,13 @@ Decisions:
   Without it a false obstacle 0.15 m from the axle, under the body, left the planner no start cell, and the
   explorer found no goal for the last 19 of 20 minutes (nav/explore, seed 0). The cells follow the relaxed poses
   (swept again whenever the keyframe poses moved); the scored maps are left as they are.
+- The shadow of a local map (FreeSpaceParams.shadow_m, off by default: the floor hidden within shadow_m behind an
+  obstacle's foot) is obstacle evidence for DWA, of full (clipped) weight, so that one confident sighting of the
+  cell as floor makes it unknown again and two make it free: on a map that keeps only the feet of obstacles
+  (occlusion_per_run) DWA would otherwise steer into the part of a chair's base it has not seen. With
+  `plan_on_shadow` the planner reads a map of its own, every keyframe's local map with its shadow, fused and
+  re-anchored at each relaxation as the global map is. Both measured 2026-12-24 (the README's navigation findings);
+  neither is on in a scenario.
 """
 
 from __future__ import annotations
@@ -42,7 +49,7 @@ import numpy.typing as npt
 
 from rigbench.algorithms.navigation.navigator import Navigator, NavStep
 from rigbench.algorithms.slam.map_file import LabelMap, overlay
-from rigbench.algorithms.slam.occupancy import OccupancyParams, medium_map, obstacle_boundary
+from rigbench.algorithms.slam.occupancy import GlobalMap, OccupancyParams, medium_map, obstacle_boundary
 from rigbench.algorithms.slam.pipeline import NodeOutput
 from rigbench.algorithms.slam.types import FREE, OBSTACLE, UNKNOWN, GridGeometry, LocalMap
 from rigbench.algorithms.types import Pose2D, WheelCommand
@@ -62,6 +69,10 @@ class NavNodeParams:
     # UNKNOWN floor to hold each within `cover_margin_m`, so the planner can head for a goal not yet seen.
     cover_xy_m: tuple[tuple[float, float], ...] = ()
     cover_margin_m: float = 1.0
+    # The planner reads a map of its own, fused as the global map is but with each local map's shadow as obstacle
+    # evidence (see the module docstring), instead of the scored global map. Off: measured 2026-12-24, the README's
+    # navigation findings.
+    plan_on_shadow: bool = False
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -100,6 +111,7 @@ class NavNode:
         self._swept: npt.NDArray[np.bool_] | None = None  # cells under the body at the keyframes, planner's grid
         self._swept_geometry: GridGeometry | None = None
         self._swept_poses = np.zeros((0, 3))  # the keyframe poses the cells were swept at
+        self._planning_map: GlobalMap | None = None  # NavNodeParams.plan_on_shadow
 
     def observe(self, out: NodeOutput) -> NavReport:
         self._stamp_s = out.stamp_s
@@ -108,18 +120,34 @@ class NavNode:
             self._odom.append((out.stamp_s, out.odom))
             while len(self._odom) > 2 and out.stamp_s - self._odom[1][0] >= self.params.velocity_window_s:
                 self._odom.popleft()
+        primary = out.backends.get(out.primary)
+        if primary is not None and primary.relaxed and self._planning_map is not None:
+            self._planning_map.rebuild(primary.poses)
         if out.primary_keyframe is not None:
+            shadowed = {c: self._with_shadow(m) for c in self.floor_cameras
+                        if (m := out.local_maps.get(c)) is not None}
             if out.odom is not None:
-                self._recent.append([(out.odom, m) for c in self.floor_cameras
-                                     if (m := out.local_maps.get(c)) is not None])
+                self._recent.append([(out.odom, m) for m in shadowed.values()])
+            first = shadowed.get(self.floor_cameras[0])
+            if self.params.plan_on_shadow and primary is not None and first is not None:
+                if self._planning_map is None:
+                    self._planning_map = GlobalMap(params=self.occupancy)
+                self._planning_map.add(out.primary_keyframe, first, primary.poses[out.primary_keyframe])
             self._refresh_maps(out)
         events, self._events = tuple(self._events), []
         return NavReport(events, self._step)
 
+    def _with_shadow(self, local_map: LocalMap) -> LocalMap:
+        """The local map with its shadow as obstacle evidence of full (clipped) weight."""
+        if local_map.shadow is None:
+            return local_map
+        return LocalMap(local_map.geometry, np.where(local_map.shadow, np.float32(-self.occupancy.llr_clip),
+                                                     local_map.llr).astype(np.float32))
+
     def _refresh_maps(self, out: NodeOutput) -> None:
         primary = out.backends[out.primary]
         poses = primary.poses
-        global_map = out.maps[self.floor_cameras[0]]
+        global_map = self._planning_map if self._planning_map is not None else out.maps[self.floor_cameras[0]]
         labels, geometry = global_map.labels(), global_map.geometry
         if self.prior is not None:
             labels, geometry = overlay(labels, geometry, self.prior)

@@ -133,6 +133,19 @@ class FreeSpaceParams:
     # least this deep (a 5 cm leg: within a centimetre) holds the band inside its footprint. Beyond it, where a pixel
     # spans more than the band, the run's lowest pixel is kept alone: chosen.
     occlusion_band_m: float = 0.06
+    # The shadow (LocalMap.shadow; ours; 0: none, the default): the cells the occlusion passes leave without
+    # evidence that lie within this distance of an obstacle cell the map keeps. The floor hidden just behind an
+    # obstacle's foot may be the obstacle itself: a chair's base is 0.56 m across, and from in front the camera sees
+    # its front edge only. The maps leave the shadow unknown (it is no evidence); navigation takes it as an obstacle
+    # (algorithms/navigation/node.py). Measured with 0.5 m, a little under the base's diameter (chosen), in the
+    # closed loop on 2026-12-24 (the README's navigation findings): off.
+    shadow_m: float = 0.0
+    # Only an obstacle at least this wide and deep casts a shadow (an opening of the obstacle cells with a square of
+    # this side; 0, the default: every kept obstacle cell casts one). A floor mark that passed min_obstacle_m (4 cm)
+    # still stands below tall obstacles in its image column, where the column rule makes it the foot, and its shadow
+    # puts a 0.5 m blob on open floor (traced in nav/goal_pairs, seed 1: a field of them walled the robot in). A desk
+    # leg is 5 cm across, so 0.05 removes the marks' shadows and may remove a leg's: measured, in the same finding.
+    shadow_min_foot_m: float = 0.0
     kmeans_iterations: int = 5  # seeded with the current means, k-means settles in a few (or moves < 0.1 level)
     random_state: int = 0  # scikit-learn's fit of the first model
 
@@ -146,6 +159,9 @@ class FreeSpaceParams:
             raise SlamInputError(f"mass_decay must be in (0, 1), got {self.mass_decay}")
         if not self.occlusion_band_m >= 0.0:
             raise SlamInputError(f"occlusion_band_m must be at least 0, got {self.occlusion_band_m}")
+        if not (self.shadow_m >= 0.0 and self.shadow_min_foot_m >= 0.0):
+            raise SlamInputError(f"shadow_m and shadow_min_foot_m must be at least 0, got {self.shadow_m}, "
+                                 f"{self.shadow_min_foot_m}")
         if self.n_gaussians < 1:
             raise SlamInputError(f"n_gaussians must be at least 1, got {self.n_gaussians}")
         if not (0 < self.learn_width_fraction <= 1 and 0 < self.learn_height_fraction <= 1):
@@ -373,16 +389,17 @@ class FreeSpaceClassifier:
         kept = binary_opening(mask.reshape(h, w), k).reshape(-1)
         llr_pixel[:-1][((mask > kept) & self._dense)[self._pixels]] = 0.0
 
-    def _occlude(self, llr: npt.NDArray[np.float32]) -> None:
+    def _occlude(self, llr: npt.NDArray[np.float32]) -> npt.NDArray[np.bool_] | None:
         """Sets to NaN the cells whose pixel lies above the lowest obstacle pixel of its image column (see
-        FreeSpaceParams.occlusion_tolerance_px), after the specks are dropped."""
+        FreeSpaceParams.occlusion_tolerance_px), after the specks are dropped; returns the occluded cells (rows,
+        cols), or None where nothing is occluded."""
         if self._params.occlusion_tolerance_px is None:
-            return
+            return None
         h, w = self._intrinsics.height_px, self._intrinsics.width_px
         flat = llr.reshape(-1)
         cells = np.flatnonzero(flat < 0)
         if len(cells) == 0:
-            return
+            return None
         mask = np.zeros(h * w, bool)
         mask[self._pixels[self._lookup[cells]]] = True  # obstacle cells are in view: their lookup is a real pixel
         rows = np.arange(h)[:, None]
@@ -393,7 +410,24 @@ class FreeSpaceClassifier:
         occluded_px = np.append(occluded[self._pixels], False)  # the NaN sentinel is never occluded
         if self._pixel_floor_m is not None:  # FreeSpaceParams.occlusion_per_run
             occluded_px[:-1] |= self._run_tops(flat, mask[self._pixels], self._pixel_floor_m)
-        flat[occluded_px[self._lookup]] = np.nan
+        occluded_cells = occluded_px[self._lookup]
+        flat[occluded_cells] = np.nan
+        return occluded_cells.reshape(llr.shape)
+
+    def _shadow(self, llr: npt.NDArray[np.float32], occluded: npt.NDArray[np.bool_] | None
+                ) -> npt.NDArray[np.bool_] | None:
+        """The occluded cells within shadow_m of an obstacle cell the map keeps (FreeSpaceParams.shadow_m)."""
+        if self._params.shadow_m <= 0 or occluded is None:
+            return None
+        obstacle = llr < 0  # NaN compares false
+        k = int(round(self._params.shadow_min_foot_m / self._params.resolution_m))
+        if k >= 2:
+            obstacle = binary_opening(obstacle.astype(np.uint8), k).astype(bool)
+        if not obstacle.any():
+            return None
+        # cv2's exact Euclidean distance (DIST_MASK_PRECISE), in cells, to the nearest obstacle cell
+        distance = cv2.distanceTransform((~obstacle).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+        return occluded & (distance * self._params.resolution_m <= self._params.shadow_m)
 
     def _run_tops(self, flat: npt.NDArray[np.float32], obstacle_px: npt.NDArray[np.bool_],
                   pixel_floor_m: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
@@ -462,11 +496,11 @@ class FreeSpaceClassifier:
         self._drop_pixel_specks(llr_pixel)
         llr = llr_pixel[self._lookup].reshape(self._geometry.shape)
         self._drop_specks(llr)
-        self._occlude(llr)
+        shadow = self._shadow(llr, self._occlude(llr))
         if update:
             confident = np.flatnonzero(llr.reshape(-1) > self._params.update_llr_threshold)  # NaN is not confident
             n_max = self._params.max_training_cells
             if len(confident) > n_max:  # the same even stride update_floor_model uses, before gathering colours
                 confident = confident[np.linspace(0, len(confident) - 1, n_max).astype(np.intp)]
             self._model = update_floor_model(self._model, rgb[self._lookup[confident]], self._params)
-        return LocalMap(self._geometry, llr)
+        return LocalMap(self._geometry, llr, shadow)

@@ -59,11 +59,16 @@ class LocalMap:
 
     geometry: GridGeometry
     llr: npt.NDArray[np.float32]
+    shadow: npt.NDArray[np.bool_] | None = None
 
     def __post_init__(self) -> None:
         if self.llr.shape != self.geometry.shape:
             raise SlamInputError(f"local map of shape {self.llr.shape} for a grid of shape {self.geometry.shape}")
+        if self.shadow is not None and self.shadow.shape != self.geometry.shape:
+            raise SlamInputError(f"shadow of shape {self.shadow.shape} for a grid of shape {self.geometry.shape}")
         self.llr.setflags(write=False)
+        if self.shadow is not None:
+            self.shadow.setflags(write=False)
 
 
 @dataclass(frozen=True, slots=True, eq=False)

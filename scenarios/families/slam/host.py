@@ -78,7 +78,8 @@ def nav_node(ctx: RunContext) -> NavNode:
         prior = load_prior_map(spec, spec.name)
     return NavNode(navigator, tuple(spec.slam.floor_cameras),
                    NavNodeParams(control_period_s=dwa.control_period_s,
-                                 cover_xy_m=tuple((float(x), float(y)) for x, y in nav.goals_xy_m)),
+                                 cover_xy_m=tuple((float(x), float(y)) for x, y in nav.goals_xy_m),
+                                 plan_on_shadow=nav.plan_on_shadow),
                    occupancy_params(ctx), prior)
 
 

@@ -43,6 +43,8 @@ class NavSpec(_Strict):
     prior_map: str | None = Field(None, description="a map to navigate on from the start: a name of scenarios/maps/ "
                                   "or an absolute path to a map .yaml (as a slam run writes: map_<camera>.yaml), "
                                   "built in this scene from this spawn")
+    plan_on_shadow: bool = Field(False, description="the planner reads the floor hidden behind obstacles' feet "
+                                 "(slam.free_space.shadow_m) as obstacle, as DWA does (NavNodeParams)")
 
 
 class SlamSpec(_Strict):
@@ -109,11 +111,23 @@ def validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
     from rigbench.algorithms.slam.backend import SlamParams
     from rigbench.algorithms.slam.free_space import FreeSpaceParams
     from rigbench.algorithms.slam.occupancy import OccupancyParams
+    from rigbench.algorithms.slam.types import SlamInputError
 
     _check_fields(file, "slam.method", slam.method, SlamParams)
     _check_fields(file, "slam.free_space", slam.free_space, FreeSpaceParams,
                   skip=("x_min_m", "x_max_m", "half_width_m"))
     _check_fields(file, "slam.occupancy", slam.occupancy, OccupancyParams, skip=("resolution_m",))
+    # The values as the run will take them, so that one out of range exits 2 here, before any simulation.
+    for field, build in (("slam.method", lambda: SlamParams(**slam.method)),
+                         ("slam.free_space", lambda: [dataclasses.replace(
+                             FreeSpaceParams.for_preset(cameras[n].floor_preset), **slam.free_space)
+                             for n in slam.floor_cameras]),
+                         ("slam.occupancy", lambda: OccupancyParams(resolution_m=slam.map_resolution_m,
+                                                                    **slam.occupancy))):
+        try:
+            build()
+        except (SlamInputError, TypeError, ValueError) as err:
+            raise ScenarioError(file, field, str(err)) from err
     nav = slam.nav
     if spec.scorer == "nav" and nav is None:
         raise ScenarioError(file, "slam.nav", "the nav scorer needs a `slam.nav` section (mode: goals or explore)")

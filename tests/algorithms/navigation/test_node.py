@@ -106,3 +106,69 @@ def test_dwa_s_map_is_fused_in_the_odometry_frame_and_placed_at_the_slam_pose() 
     centre = obstacles.mean(axis=0)
     # 0.5 m ahead of the robot, where the odometry says it is; the SLAM poses would have put it at y = 0.3
     assert centre == pytest.approx([1.0, 0.0], abs=0.03)
+
+
+def _a_foot_and_its_shadow(with_shadow: bool):
+    """A local map seen free but for a foot 0.95 - 1.0 m ahead and the floor hidden behind it to 1.3 m (its shadow,
+    if asked for), and a scored global map that is all free."""
+    from types import SimpleNamespace
+
+    from rigbench.algorithms.slam.types import LocalMap
+
+    local_geometry = GridGeometry(0.01, (0.0, -0.5), (100, 160))  # x 0 .. 1.6 m ahead, y +-0.5 m
+    llr = np.full(local_geometry.shape, 5.0, np.float32)
+    llr[40:60, 95:100] = -5.0
+    llr[40:60, 100:130] = np.nan
+    shadow = np.zeros(local_geometry.shape, bool)
+    shadow[40:60, 100:130] = True
+    global_map = SimpleNamespace(labels=lambda: np.full((50, 50), FREE, np.int8),
+                                 geometry=GridGeometry(0.1, (-2.0, -2.0), (50, 50)))
+    return LocalMap(local_geometry, llr, shadow if with_shadow else None), global_map
+
+
+@pytest.mark.parametrize("with_shadow", [True, False])
+def test_a_local_map_s_shadow_is_an_obstacle_for_dwa(with_shadow: bool) -> None:
+    """The floor hidden just behind an obstacle's foot (LocalMap.shadow, FreeSpaceParams.shadow_m) is obstacle evidence
+    in DWA's medium map: DWA keeps clear of the whole of it, not of the foot only."""
+    from rigbench.algorithms.slam.types import SlamOutput
+
+    n = node()
+    local, global_map = _a_foot_and_its_shadow(with_shadow)
+    pose = Pose2D(0.0, 0.0, 0.0)
+    n.observe(NodeOutput(0.0, {"p": SlamOutput(0.0, 0, np.zeros((1, 3)))}, {"floor": global_map}, {"floor": local},
+                         "p", 0, pose, pose))
+    far_x_m = n._obstacles_xy[:, 0].max()
+    if with_shadow:
+        assert far_x_m == pytest.approx(1.29, abs=0.03)
+    else:
+        assert far_x_m < 1.03
+
+
+@pytest.mark.parametrize("plan_on_shadow", [True, False])
+def test_the_planner_reads_the_shadow_only_when_asked(plan_on_shadow: bool) -> None:
+    """NavNodeParams.plan_on_shadow: the planner's labels come from the local maps with their shadow as obstacle
+    evidence, fused at the keyframes' SLAM poses and re-anchored when the graph is relaxed; off, they are the scored
+    global map's."""
+    from rigbench.algorithms.slam.types import SlamOutput
+
+    n = node(plan_on_shadow=plan_on_shadow)
+    local, global_map = _a_foot_and_its_shadow(True)
+
+    def labels_at(x_m: float, y_m: float) -> int:
+        g = n._geometry
+        return int(n._labels[int((y_m - g.origin_xy_m[1]) // g.resolution_m),
+                             int((x_m - g.origin_xy_m[0]) // g.resolution_m)])
+
+    pose = Pose2D(0.0, 0.0, 0.0)
+    n.observe(NodeOutput(0.0, {"p": SlamOutput(0.0, 0, np.zeros((1, 3)))}, {"floor": global_map},
+                         {"floor": local}, "p", 0, pose, pose))
+    assert labels_at(1.2, 0.0) == (OBSTACLE if plan_on_shadow else FREE)
+    assert labels_at(0.5, 0.0) == FREE
+    # a relaxation moves the keyframe 0.5 m to the left: the planner's map follows it
+    moved = np.array([[0.0, 0.5, 0.0]])
+    n.observe(NodeOutput(1.0, {"p": SlamOutput(1.0, None, moved, relaxed=True)}, {"floor": global_map}, {}, "p",
+                         None, Pose2D(0.0, 0.5, 0.0), pose))
+    n.observe(NodeOutput(2.0, {"p": SlamOutput(2.0, 1, np.vstack([moved, moved]))}, {"floor": global_map}, {}, "p",
+                         1, Pose2D(0.0, 0.5, 0.0), pose))
+    assert labels_at(1.2, 0.5) == (OBSTACLE if plan_on_shadow else FREE)
+    assert labels_at(1.2, 0.0) != OBSTACLE

@@ -176,6 +176,35 @@ def test_a_low_obstacle_is_kept_at_its_foot_only() -> None:
     assert np.mean(per_run.llr[beyond] > 0) >= 0.95
 
 
+def test_the_floor_hidden_just_behind_a_foot_is_its_shadow() -> None:
+    """shadow_m (off by default): the cells the occlusion passes leave without evidence and that lie within shadow_m
+    of a cell kept as obstacle are the local map's shadow, floor the obstacle may stand on unseen. Behind a low patch
+    (the per-run rule) that is the patch's upper part; behind a tall one (the column rule) the part of it within
+    shadow_m of its foot, not the rest; a cell with evidence is never shadow. Feet narrower than shadow_min_foot_m
+    cast none (here 5 cm, which both patches exceed)."""
+    # (patch, per-run rule, shadow_m, hidden cells expected in shadow, cells beyond it): the foot that casts the
+    # shadow (after the shadow_min_foot_m opening) reaches about 1.56 m on the lane for the low patch, 1.62 m for the
+    # tall one (the column rule's occlusion_tolerance_px rows); the lane lies 0.2 m from the side edges, which the
+    # column rule keeps along the tall patch's whole length: farther than its shadow_m
+    cases = (((1.5, 1.8, -0.3, 0.2), True, 0.3, (1.68, 1.78), 2.0),
+             ((1.5, 3.5, -0.3, 0.2), False, 0.15, (1.62, 1.72), 2.0))
+    for obstacle, per_run, shadow_m, (near_m, far_m), beyond_m in cases:
+        params = replace(FreeSpaceParams.for_preset("far"), occlusion_per_run=per_run, shadow_m=shadow_m,
+                         shadow_min_foot_m=0.05)
+        local = FreeSpaceClassifier(homography("far"), intrinsics(), params).classify(
+            floor_image("far", obstacle=obstacle))
+        centres = local.geometry.cell_centres_m()
+        x, y = centres[..., 0], centres[..., 1]
+        lane = (y > -0.1) & (y < 0.0)  # rays through the patch
+        assert local.shadow is not None
+        hidden = lane & (x > near_m) & (x < far_m) & ~np.isfinite(local.llr)
+        assert hidden.sum() > 20 and np.mean(local.shadow[hidden]) >= 0.95
+        assert not local.shadow[lane & (x > beyond_m)].any()
+        assert not (local.shadow & np.isfinite(local.llr)).any()
+    off = FreeSpaceClassifier(homography("far"), intrinsics(), FreeSpaceParams.for_preset("far"))
+    assert off.classify(floor_image("far", obstacle=(1.5, 3.5, -0.3, 0.2))).shadow is None
+
+
 def test_an_obstacle_cut_by_the_bottom_of_the_view_gives_no_evidence() -> None:
     """A patch from under the view's near edge (0.6 m) to 1.0 m: its foot is not seen (it stands nearer than the
     lowest pixel), so none of its cells is an obstacle, where the column rule alone maps its lowest rows at 0.6 m. The

@@ -29,6 +29,10 @@ from rigbench.scenarios.runner import run
     ("slam/manual_loop", ["cameras[2].rate_hz=20"], "slam", "one frame rate"),
     ("slam/manual_loop", ["scorer=nav"], "slam.nav", "needs a `slam.nav` section"),
     ("nav/explore", ["motion={kind: velocity, v_m_s: 0.2}"], "motion", "drives the robot itself"),
+    ("nav/explore", ["slam.free_space.shadow_m=-0.5"], "slam.free_space", "at least 0"),
+    ("slam/manual_loop", ["slam.occupancy.llr_clip=0"], "slam.occupancy", "must be positive"),
+    ("slam/manual_loop", ["slam.method.beta_m=-1"], "slam.method", "must be positive"),
+    ("nav/explore", ["slam.nav.plan_on_shadow=maybe"], "slam.nav.plan_on_shadow", "boolean"),
 ])
 def test_bad_slam_sections_name_the_field(scenario: str, overrides: list[str], field: str, words: str) -> None:
     with pytest.raises(ScenarioError) as info:
