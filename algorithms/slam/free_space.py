@@ -103,6 +103,18 @@ class FreeSpaceParams:
     # centimetres of floor and the metric opening above cannot remove it; a real obstacle there is wider than this
     # or is seen again, wider, as the robot comes nearer: chosen.
     min_obstacle_px: int = 3
+    # Drop the runs of obstacle pixels that a flat mark min_obstacle_m deep could fill (ours; off: it maps better and
+    # navigation on it collided more, measured 2026-12-24 in the README's findings): in every image column, a run
+    # (bottom to top, between two floor pixels) spanning fewer than ceil(min_obstacle_m / d) + 2 rows, d the floor
+    # depth of a pixel row at the run's foot; an interval of floor d_m deep meets at most ceil(d_m / d) + 1 rows.
+    # Where a row spans more floor than a cell (the far camera from 1 m on: 1 cm of floor a row there, 4 cm at 2 m),
+    # the grid repeats each row over several cells, so a 2 cm tile grout line 1.5 m ahead, touching two or three
+    # rows, is 5 - 7 cm deep on the grid: the metric opening above keeps it, and the pixel opening does not reach it
+    # where a pixel column is narrower than a cell (within about 2 m). Two thirds of the far camera's false obstacle
+    # cells 0.5 - 2 m ahead lay on grout lines (nav/goal_pairs). A standing obstacle fills more rows than its floor
+    # depth: a 6 cm chair base 1.5 m ahead about 20 (its front and top), a 4 cm mark there at most 3. A run with no
+    # floor pixel above or below it in its column (cut by the grid's edge) is kept: its extent is unknown.
+    drop_mark_runs: bool = False
     # Occlusion: the floor camera sees nothing of the floor behind an obstacle. A pixel above an obstacle's lowest
     # pixel in the same image column shows the obstacle (or what stands behind it), and the homography would put it
     # on the floor further away: such cells get no evidence (NaN) instead of obstacle evidence, so an obstacle is
@@ -331,6 +343,19 @@ class FreeSpaceClassifier:
             u, v = np.meshgrid(np.arange(intrinsics.width_px) + 0.5, np.arange(intrinsics.height_px) + 0.5)
             xy, ahead = homography.back_project(np.stack([u.ravel(), v.ravel()], axis=1))
             self._pixel_floor_m = np.where(ahead[:, None], xy, np.nan)
+        # For drop_mark_runs: the pixels in view in column-major order (top to bottom within a column), and per
+        # pixel in view the fewest rows a run whose foot it is must span (see FreeSpaceParams.drop_mark_runs).
+        self._column_order: npt.NDArray[np.intp] | None = None
+        self._mark_rows = np.zeros(0)
+        if params.drop_mark_runs:
+            w = intrinsics.width_px
+            row_px, col_px = self._pixels // w, self._pixels % w
+            self._column_order = np.lexsort((row_px, col_px))
+            up, ahead_up = homography.back_project(np.stack([col_px + 0.5, row_px.astype(np.float64)], axis=1))
+            down, ahead_down = homography.back_project(np.stack([col_px + 0.5, row_px + 1.0], axis=1))
+            with np.errstate(invalid="ignore", divide="ignore"):  # a row at the horizon spans unbounded floor
+                depth_m = np.where(ahead_up & ahead_down, np.linalg.norm(up - down, axis=1), np.inf)
+                self._mark_rows = np.ceil(params.min_obstacle_m / depth_m) + 2
         # The pixels whose whole min_obstacle_px neighbourhood is sampled by some cell (far cells: several cells a
         # pixel); elsewhere (near cells: several pixels a cell, one sampled) a pixel opening would see gaps.
         k = params.min_obstacle_px
@@ -388,6 +413,37 @@ class FreeSpaceClassifier:
         mask[self._pixels] = llr_pixel[:-1] < 0
         kept = binary_opening(mask.reshape(h, w), k).reshape(-1)
         llr_pixel[:-1][((mask > kept) & self._dense)[self._pixels]] = 0.0
+
+    def _drop_mark_runs(self, llr_pixel: npt.NDArray[np.float32]) -> None:
+        """Sets to 0 the obstacle pixels of the runs a flat mark min_obstacle_m deep could fill (see
+        FreeSpaceParams.drop_mark_runs). The grid samples some pixels only, so a run is a column's sampled obstacle
+        pixels between two sampled floor pixels (samples without evidence skipped), and its extent the rows from its
+        top sample to its foot sample. Where cells are larger than pixels a column is sampled every few rows, and the
+        rows between a run's end and the next floor sample are as likely floor; a standing obstacle spans many times
+        the rows a mark meets (FreeSpaceParams.drop_mark_runs), so the margin is in the rows needed, not in the
+        extent. A run with no floor sample above or below it in its column is cut by the grid's edge and kept."""
+        if self._column_order is None:
+            return
+        w = self._intrinsics.width_px
+        order = self._column_order[llr_pixel[:-1][self._column_order] != 0]  # 0: a speck dropped, no evidence
+        if len(order) == 0:
+            return
+        obstacle = llr_pixel[order] < 0
+        row, col = self._pixels[order] // w, self._pixels[order] % w
+        new_column = np.r_[True, col[1:] != col[:-1]]
+        starts = np.flatnonzero(obstacle & (new_column | ~np.r_[False, obstacle[:-1]]))
+        ends = np.flatnonzero(obstacle & (np.r_[new_column[1:], True] | ~np.r_[obstacle[1:], False]))
+        # A floor sample bounds a run where the sample before its start (after its end) is in the same column.
+        above_ok = (starts > 0) & ~new_column[starts]
+        below_ok = (ends + 1 < len(order)) & ~new_column[np.minimum(ends + 1, len(order) - 1)]
+        extent = row[ends] - row[starts] + 1
+        mark = above_ok & below_ok & (extent < self._mark_rows[order[ends]])
+        if not mark.any():
+            return
+        inside = np.zeros(len(order) + 1, np.int32)
+        np.add.at(inside, starts[mark], 1)
+        np.add.at(inside, ends[mark] + 1, -1)
+        llr_pixel[order[np.cumsum(inside[:-1]) > 0]] = 0.0
 
     def _occlude(self, llr: npt.NDArray[np.float32]) -> npt.NDArray[np.bool_] | None:
         """Sets to NaN the cells whose pixel lies above the lowest obstacle pixel of its image column (see
@@ -494,6 +550,7 @@ class FreeSpaceClassifier:
         llr_pixel[:-1] = floor_llr(self._model, rgb, self._params)
         llr_pixel[-1] = np.nan
         self._drop_pixel_specks(llr_pixel)
+        self._drop_mark_runs(llr_pixel)
         llr = llr_pixel[self._lookup].reshape(self._geometry.shape)
         self._drop_specks(llr)
         shadow = self._shadow(llr, self._occlude(llr))

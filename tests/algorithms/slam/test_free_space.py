@@ -156,6 +156,22 @@ def test_obstacles_occlude_the_floor_behind() -> None:
     assert np.mean(np.isfinite(mark.classify(floor_image("far", obstacle=flat)).llr)[behind]) >= 0.9
 
 
+def test_a_thin_line_across_the_view_is_dropped_as_a_mark() -> None:
+    """A 2 cm line across the far camera's view (a tile's grout line) 1.0 or 1.5 m ahead, where a pixel row spans
+    2 - 5 cm of floor, touches a few rows that the grid repeats into a band wider than min_obstacle_m, so the metric
+    opening keeps it; drop_mark_runs (off by default) drops it, as no run of it fills more rows than a 4 cm mark
+    could. A patch 30 cm deep, or one tall in the image as a standing obstacle is, keeps every obstacle cell."""
+    def obstacle_cells(patch, drop):
+        params = replace(FreeSpaceParams.for_preset("far"), drop_mark_runs=drop)
+        return int((FreeSpaceClassifier(homography("far"), intrinsics(), params).classify(
+            floor_image("far", obstacle=patch)).llr < 0).sum())
+    for line in ((1.0, 1.02, -0.5, 0.5), (1.5, 1.52, -0.5, 0.5)):
+        assert obstacle_cells(line, False) > 100  # what the metric opening misses
+        assert obstacle_cells(line, True) == 0
+    for patch in ((1.5, 1.8, -0.3, 0.2), (1.5, 3.5, -0.3, 0.2)):
+        assert obstacle_cells(patch, True) == obstacle_cells(patch, False) > 1000
+
+
 def test_a_low_obstacle_is_kept_at_its_foot_only() -> None:
     """A patch 1.5 - 1.8 m ahead fills fewer rows than the column rule needs (occlusion_min_pixels), as a chair's
     6 cm base does: the per-run rule (occlusion_per_run, off by default) keeps its foot (occlusion_band_m) and blanks
