@@ -34,6 +34,9 @@ Decisions:
   half.
 - No update from a frame with too few confident cells (the view filled by an obstacle): the model is kept as is
   (no decay either), rather than learning from a handful of cells.
+- train_on "driven" (ours, off): the training colours come instead from the floor the body has since driven over
+  (algorithms/slam/driven_floor.py), pooled over frames until there are min_training_cells of them, so that the
+  decay then counts updates, not frames.
 
 numpy, scikit-learn and cv2 only; nothing here reads ground truth.
 """
@@ -48,10 +51,11 @@ import numpy as np
 import numpy.typing as npt
 from sklearn.mixture import GaussianMixture
 
+from rigbench.algorithms.slam.driven_floor import BodyRect, DrivenFloorSamples
 from rigbench.algorithms.slam.floor_calibration import FloorHomography
 from rigbench.algorithms.slam.morphology import binary_opening
 from rigbench.algorithms.slam.types import GridGeometry, LocalMap, SlamInputError
-from rigbench.algorithms.types import CameraIntrinsics
+from rigbench.algorithms.types import CameraIntrinsics, Pose2D
 
 # ln p(X | O): uniform density over the 8-bit RGB cube, in the same 0..255 units as the floor Gaussians.
 OBSTACLE_LOG_LIKELIHOOD = -3.0 * math.log(256.0)
@@ -158,6 +162,14 @@ class FreeSpaceParams:
     # puts a 0.5 m blob on open floor (traced in nav/goal_pairs, seed 1: a field of them walled the robot in). A desk
     # leg is 5 cm across, so 0.05 removes the marks' shadows and may remove a leg's: measured, in the same finding.
     shadow_min_foot_m: float = 0.0
+    # Which cells train the model's update: "confident", the paper's (the cells whose llr is above
+    # update_llr_threshold), or "driven" (ours; algorithms/slam/driven_floor.py; measured 2026-12-24 in the README's
+    # findings: it maps with fewer false obstacles and navigation on it collided far more): the colours of the cells
+    # straight ahead that the robot's body has since driven over, by wheel odometry. "driven" needs the odometry
+    # pose at every frame (classify's odom) and the body (driven_body_m).
+    train_on: str = "confident"
+    # The body for "driven": (front, rear, half width) in metres about the base (the host fills it from the robot).
+    driven_body_m: tuple[float, float, float] | None = None
     kmeans_iterations: int = 5  # seeded with the current means, k-means settles in a few (or moves < 0.1 level)
     random_state: int = 0  # scikit-learn's fit of the first model
 
@@ -174,6 +186,10 @@ class FreeSpaceParams:
         if not (self.shadow_m >= 0.0 and self.shadow_min_foot_m >= 0.0):
             raise SlamInputError(f"shadow_m and shadow_min_foot_m must be at least 0, got {self.shadow_m}, "
                                  f"{self.shadow_min_foot_m}")
+        if self.train_on not in ("confident", "driven"):
+            raise SlamInputError(f"train_on must be 'confident' or 'driven', got {self.train_on!r}")
+        if self.driven_body_m is not None:
+            BodyRect(*self.driven_body_m)  # raises on a degenerate body
         if self.n_gaussians < 1:
             raise SlamInputError(f"n_gaussians must be at least 1, got {self.n_gaussians}")
         if not (0 < self.learn_width_fraction <= 1 and 0 < self.learn_height_fraction <= 1):
@@ -356,6 +372,18 @@ class FreeSpaceClassifier:
             with np.errstate(invalid="ignore", divide="ignore"):  # a row at the horizon spans unbounded floor
                 depth_m = np.where(ahead_up & ahead_down, np.linalg.norm(up - down, axis=1), np.inf)
                 self._mark_rows = np.ceil(params.min_obstacle_m / depth_m) + 2
+        # For train_on "driven": the store of driven-over colours, and the grid cells (flat) a frame adds to it.
+        self._driven: DrivenFloorSamples | None = None
+        self._strip_cells = np.zeros(0, np.intp)
+        self._strip_xy_m = np.zeros((0, 2))
+        self._pending: list[npt.NDArray[np.uint8]] = []
+        if params.train_on == "driven":
+            if params.driven_body_m is None:
+                raise SlamInputError("train_on 'driven' needs the robot's body (FreeSpaceParams.driven_body_m)")
+            self._driven = DrivenFloorSamples(BodyRect(*params.driven_body_m))
+            strip = self._driven.strip_cells(self._geometry.cell_centres_m()).reshape(-1)
+            self._strip_cells = np.flatnonzero(strip & (self._lookup < len(self._pixels)))
+            self._strip_xy_m = centres[self._strip_cells]
         # The pixels whose whole min_obstacle_px neighbourhood is sampled by some cell (far cells: several cells a
         # pixel); elsewhere (near cells: several pixels a cell, one sampled) a pixel opening would see gaps.
         k = params.min_obstacle_px
@@ -384,6 +412,9 @@ class FreeSpaceClassifier:
 
     def reset(self) -> None:
         self._model = None
+        if self._driven is not None:
+            self._driven = DrivenFloorSamples(self._driven.body)
+            self._pending = []
 
     def learning_pixels(self, image: npt.NDArray[np.uint8]) -> npt.NDArray[np.uint8]:
         """(N, 3) colours of the bottom-centre learning region of an image."""
@@ -530,12 +561,14 @@ class FreeSpaceClassifier:
             top[runs[order[first]]] = False
         return top
 
-    def classify(self, image: npt.NDArray[np.uint8], *, update: bool = True) -> LocalMap:
+    def classify(self, image: npt.NDArray[np.uint8], *, update: bool = True, odom: Pose2D | None = None) -> LocalMap:
         """The local map of one floor frame (learning the model first if there is none).
 
         Args:
           image: (H, W, 3) uint8 RGB floor-camera frame, row 0 at the top, of the intrinsics' size.
-          update: update the model from this frame's confident cells afterwards.
+          update: update the model afterwards, from this frame's confident cells or (train_on "driven") from the
+            stored colours the body now covers.
+          odom: the wheel-odometry pose of the base at this frame; needed by train_on "driven".
         Returns:
           LocalMap in the base frame: llr (rows, cols) float32, NaN for cells the camera does not see.
         """
@@ -554,7 +587,19 @@ class FreeSpaceClassifier:
         llr = llr_pixel[self._lookup].reshape(self._geometry.shape)
         self._drop_specks(llr)
         shadow = self._shadow(llr, self._occlude(llr))
-        if update:
+        if update and self._driven is not None:
+            if odom is None:
+                raise SlamInputError("train_on 'driven' needs the odometry pose of every floor frame")
+            pose = (odom.x_m, odom.y_m, odom.theta_rad)
+            self._pending.append(self._driven.release(pose))
+            seen = np.isfinite(llr.reshape(-1)[self._strip_cells])  # NaN: occluded, the pixel shows no floor there
+            self._driven.add(pose, self._strip_xy_m[seen], rgb[self._lookup[self._strip_cells[seen]]])
+            # A frame releases what the body newly covers, a few to a few hundred colours: they are pooled until
+            # there are min_training_cells, and then train one update (so the decay counts updates, not frames).
+            if sum(len(p) for p in self._pending) >= self._params.min_training_cells:
+                self._model = update_floor_model(self._model, np.concatenate(self._pending), self._params)
+                self._pending = []
+        elif update:
             confident = np.flatnonzero(llr.reshape(-1) > self._params.update_llr_threshold)  # NaN is not confident
             n_max = self._params.max_training_cells
             if len(confident) > n_max:  # the same even stride update_floor_model uses, before gathering colours

@@ -39,9 +39,18 @@ def occupancy_params(ctx: RunContext) -> OccupancyParams:
 
 
 def node_params(ctx: RunContext) -> NodeParams:
+    """The node's parameters: the file's, and the robot's body for the floor model's driven-over training (the body
+    a robot's node knows from its own model, as the navigator does)."""
+    from rigbench.algorithms.navigation.footprint import Footprint
+    from rigbench.sim.robot_spec import ROBOT_SPECS
+
     slam = ctx.spec.slam
     entries = {c.name: c for c in ctx.spec.cameras}
-    floor = tuple((name, replace(FreeSpaceParams.for_preset(entries[name].floor_preset), **slam.free_space))
+    robot = ROBOT_SPECS[ctx.spec.world.robot]
+    footprint = Footprint.of_body(robot.body_length_m, robot.body_width_m, robot.body_centre_x_m)
+    body = (footprint.front_m, footprint.rear_m, footprint.half_width_m)
+    floor = tuple((name, replace(FreeSpaceParams.for_preset(entries[name].floor_preset),
+                                 **{"driven_body_m": body, **slam.free_space}))
                   for name in slam.floor_cameras)
     return NodeParams(floor=floor, variants=tuple((k, tuple(v)) for k, v in slam.variants.items()),
                       primary=slam.primary, slam=SlamParams(**slam.method),

@@ -113,6 +113,9 @@ def validate(spec: ScenarioSpec, file: str, options: LoadOptions) -> None:
     from rigbench.algorithms.slam.occupancy import OccupancyParams
     from rigbench.algorithms.slam.types import SlamInputError
 
+    if "driven_body_m" in slam.free_space:
+        raise ScenarioError(file, "slam.free_space.driven_body_m", "is the robot's body, which the host takes from "
+                            "world.robot; it is not set in a file")
     _check_fields(file, "slam.method", slam.method, SlamParams)
     _check_fields(file, "slam.free_space", slam.free_space, FreeSpaceParams,
                   skip=("x_min_m", "x_max_m", "half_width_m"))

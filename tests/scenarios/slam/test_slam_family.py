@@ -30,6 +30,8 @@ from rigbench.scenarios.runner import run
     ("slam/manual_loop", ["scorer=nav"], "slam.nav", "needs a `slam.nav` section"),
     ("nav/explore", ["motion={kind: velocity, v_m_s: 0.2}"], "motion", "drives the robot itself"),
     ("nav/explore", ["slam.free_space.shadow_m=-0.5"], "slam.free_space", "at least 0"),
+    ("nav/explore", ["slam.free_space.train_on=laser"], "slam.free_space", "train_on"),
+    ("nav/explore", ["slam.free_space.driven_body_m=abc"], "slam.free_space.driven_body_m", "world.robot"),
     ("slam/manual_loop", ["slam.occupancy.llr_clip=0"], "slam.occupancy", "must be positive"),
     ("slam/manual_loop", ["slam.method.beta_m=-1"], "slam.method", "must be positive"),
     ("nav/explore", ["slam.nav.plan_on_shadow=maybe"], "slam.nav.plan_on_shadow", "boolean"),
@@ -56,6 +58,14 @@ def short_drive(tmp_path_factory) -> tuple:
     result = run(load("slam/manual_loop", ["duration_s=20"]), out_dir=folder, rerun_path=folder / "run.rrd")
     assert result.error is None, result.traceback
     return result, folder
+
+
+def test_the_host_gives_driven_training_the_robots_body_and_odometry() -> None:
+    """slam.free_space.train_on=driven runs from a scenario file alone: the host fills the body from the robot (the
+    classifier refuses to run without it, and without odometry)."""
+    result = run(load("slam/manual_loop", ["duration_s=4", "slam.free_space.train_on=driven"]))
+    assert result.error is None, result.traceback
+    assert result.metrics["keyframes"] > 5
 
 
 @pytest.mark.slow
