@@ -53,6 +53,7 @@ from sklearn.mixture import GaussianMixture
 
 from rigbench.algorithms.slam.driven_floor import BodyRect, DrivenFloorSamples
 from rigbench.algorithms.slam.floor_calibration import FloorHomography
+from rigbench.algorithms.slam.floor_histogram import HistogramFloorModel, histogram_from, update_histogram
 from rigbench.algorithms.slam.morphology import binary_opening
 from rigbench.algorithms.slam.types import GridGeometry, LocalMap, SlamInputError
 from rigbench.algorithms.types import CameraIntrinsics, Pose2D
@@ -170,6 +171,15 @@ class FreeSpaceParams:
     train_on: str = "confident"
     # The body for "driven": (front, rear, half width) in metres about the base (the host fills it from the robot).
     driven_body_m: tuple[float, float, float] | None = None
+    # The floor likelihood p(X | F): "gaussians", eq. 3's mixture of n_gaussians, or "histogram" (ours;
+    # algorithms/slam/floor_histogram.py), a 32^3-bin colour histogram started from the first frame's mixture. Off:
+    # trained on the floor driven over it mapped about as the mixture does, and on one of two nav/goal_pairs seeds
+    # the robot never left its start (measured 2026-12-24, in the README's findings).
+    floor_model: str = "gaussians"
+    # The histogram's mass decay per update: a memory of 1 / (1 - 0.99) = 100 updates, some 10^4 - 10^5 colours,
+    # enough to fill the few hundred bins a floor's colours take (the mixture's 10 updates would leave most of them
+    # empty, and an empty bin is obstacle): chosen.
+    histogram_decay: float = 0.99
     kmeans_iterations: int = 5  # seeded with the current means, k-means settles in a few (or moves < 0.1 level)
     random_state: int = 0  # scikit-learn's fit of the first model
 
@@ -186,6 +196,10 @@ class FreeSpaceParams:
         if not (self.shadow_m >= 0.0 and self.shadow_min_foot_m >= 0.0):
             raise SlamInputError(f"shadow_m and shadow_min_foot_m must be at least 0, got {self.shadow_m}, "
                                  f"{self.shadow_min_foot_m}")
+        if self.floor_model not in ("gaussians", "histogram"):
+            raise SlamInputError(f"floor_model must be 'gaussians' or 'histogram', got {self.floor_model!r}")
+        if not 0.0 < self.histogram_decay < 1.0:
+            raise SlamInputError(f"histogram_decay must be in (0, 1), got {self.histogram_decay}")
         if self.train_on not in ("confident", "driven"):
             raise SlamInputError(f"train_on must be 'confident' or 'driven', got {self.train_on!r}")
         if self.driven_body_m is not None:
@@ -271,7 +285,8 @@ def learn_floor_model(rgb: npt.NDArray, params: FreeSpaceParams) -> FloorModel:
     return FloorModel(gmm.means_.copy(), gmm.covariances_.copy(), steady_mass * gmm.weights_)
 
 
-def floor_llr(model: FloorModel, rgb: npt.NDArray, params: FreeSpaceParams) -> npt.NDArray[np.float32]:
+def floor_llr(model: FloorModel | HistogramFloorModel, rgb: npt.NDArray,
+              params: FreeSpaceParams) -> npt.NDArray[np.float32]:
     """Eq. 2 for (N, 3) colours: ln p(X | F) - ln p(X | O) + ln P(F) / P(O), (N,) float32."""
     return model.log_likelihood(rgb) + np.float32(params.log_prior_ratio - OBSTACLE_LOG_LIKELIHOOD)
 
@@ -347,11 +362,12 @@ class FreeSpaceClassifier:
         flat_px = uv_px[inside, 1].astype(np.intp) * intrinsics.width_px + uv_px[inside, 0].astype(np.intp)
         # The distinct pixels behind the cells in view, and for every cell of the grid the index of its pixel among
         # them, or len(pixels) (a NaN sentinel) for a cell out of view: one gather builds the whole map.
-        self._pixels, pixel_of_cell = np.unique(flat_px, return_inverse=True)
+        self._pixels, first_cell, pixel_of_cell = np.unique(flat_px, return_index=True, return_inverse=True)
+        self._pixel_cells = np.flatnonzero(inside)[first_cell]  # per distinct pixel, a cell (flat) that samples it
         self._lookup = np.full(len(centres), len(self._pixels), np.intp)
         self._lookup[inside] = pixel_of_cell
         self._cells_in_view = int(inside.sum())
-        self._model: FloorModel | None = None
+        self._model: FloorModel | HistogramFloorModel | None = None
         # Every pixel centre's floor point (base frame, NaN at and above the horizon): how far beyond its foot an
         # obstacle pixel's floor point lies (_run_tops).
         self._pixel_floor_m: npt.NDArray[np.float64] | None = None
@@ -399,7 +415,7 @@ class FreeSpaceClassifier:
         return self._geometry
 
     @property
-    def model(self) -> FloorModel | None:
+    def model(self) -> FloorModel | HistogramFloorModel | None:
         return self._model
 
     @property
@@ -409,6 +425,16 @@ class FreeSpaceClassifier:
     @property
     def pixels_in_view(self) -> int:
         return len(self._pixels)
+
+    @property
+    def pixels(self) -> npt.NDArray[np.intp]:
+        """The flat indices (row * width + column) of the distinct pixels the grid samples, ascending."""
+        return self._pixels
+
+    @property
+    def pixel_cells(self) -> npt.NDArray[np.intp]:
+        """Per pixel of `pixels`, the flat index of a grid cell that samples it (its llr is the pixel's)."""
+        return self._pixel_cells
 
     def reset(self) -> None:
         self._model = None
@@ -561,6 +587,12 @@ class FreeSpaceClassifier:
             top[runs[order[first]]] = False
         return top
 
+    def _update(self, rgb_train: npt.NDArray[np.uint8]) -> FloorModel | HistogramFloorModel:
+        if isinstance(self._model, HistogramFloorModel):
+            return update_histogram(self._model, rgb_train, self._params.histogram_decay,
+                                    self._params.min_training_cells)
+        return update_floor_model(self._model, rgb_train, self._params)
+
     def classify(self, image: npt.NDArray[np.uint8], *, update: bool = True, odom: Pose2D | None = None) -> LocalMap:
         """The local map of one floor frame (learning the model first if there is none).
 
@@ -578,6 +610,9 @@ class FreeSpaceClassifier:
                                  f"{image.shape} {image.dtype}")
         if self._model is None:
             self._model = learn_floor_model(self.learning_pixels(image), self._params)
+            if self._params.floor_model == "histogram":
+                decay = self._params.histogram_decay
+                self._model = histogram_from(self._model.log_likelihood, decay / (1.0 - decay))
         rgb = image.reshape(-1, 3)[self._pixels]
         llr_pixel = np.empty(len(self._pixels) + 1, np.float32)
         llr_pixel[:-1] = floor_llr(self._model, rgb, self._params)
@@ -597,12 +632,12 @@ class FreeSpaceClassifier:
             # A frame releases what the body newly covers, a few to a few hundred colours: they are pooled until
             # there are min_training_cells, and then train one update (so the decay counts updates, not frames).
             if sum(len(p) for p in self._pending) >= self._params.min_training_cells:
-                self._model = update_floor_model(self._model, np.concatenate(self._pending), self._params)
+                self._model = self._update(np.concatenate(self._pending))
                 self._pending = []
         elif update:
             confident = np.flatnonzero(llr.reshape(-1) > self._params.update_llr_threshold)  # NaN is not confident
             n_max = self._params.max_training_cells
             if len(confident) > n_max:  # the same even stride update_floor_model uses, before gathering colours
                 confident = confident[np.linspace(0, len(confident) - 1, n_max).astype(np.intp)]
-            self._model = update_floor_model(self._model, rgb[self._lookup[confident]], self._params)
+            self._model = self._update(rgb[self._lookup[confident]])
         return LocalMap(self._geometry, llr, shadow)

@@ -51,6 +51,15 @@ def _per_preset() -> tuple[MetricDef, ...]:
                       f"space but truly touches an obstacle ({p})"),
             MetricDef(f"unsafe_free_{p}", "higher", "1", f"fraction of the map's free cells truly occupied ({p})"),
             MetricDef(f"explored_area_m2_{p}", "lower", "m2", f"area the map knows, inside the room ({p})"),
+            *(MetricDef(f"colour_{m}_{a}_as_{b}_{p}", "higher", "1",
+                        f"{a} pixels a floor model {how} fitted to the true floor colours calls {b} (with "
+                        f"sensors.segmentation; colour_bound.py) ({p})")
+              for m, how in (("gmm", "of the classifier's L Gaussians"), ("hist", "of 32^3 colour bins"))
+              for a, b in (("obstacle", "floor"), ("floor", "obstacle"))),
+            *(MetricDef(f"colour_method_{a}_as_{b}_{p}", "higher", "1",
+                        f"{a} pixels the run's classifier calls {b}, of those it gives evidence to (with "
+                        f"sensors.segmentation; colour_bound.py) ({p})")
+              for a, b in (("obstacle", "floor"), ("floor", "obstacle"))),
         ]
     return tuple(out)
 

@@ -3,7 +3,8 @@
 Per tick: the true base pose at every vertex a back end adds (so each back end is scored at its own keyframes), the
 closures each accepts, contacts between the robot and the scene, and in the closed loop the navigator's goal
 events. At the end: ATE / RPE at the keyframes (evo), Table I's checkpoints, loop-closure precision and recall
-against the true revisits, and every floor camera's global map against the simulator's occupancy grid.
+against the true revisits, and every floor camera's global map against the simulator's occupancy grid. With
+segmentation rendered (`sensors.segmentation`), the colour oracles of colour_bound.py for every floor camera.
 
 Decisions:
 - The true grid rasterises the static scene between 2 cm and the robot's body height plus 0.1 m: what a robot
@@ -32,6 +33,7 @@ from rigbench.algorithms.slam.types import UNKNOWN, GridGeometry, LoopClosure
 from rigbench.algorithms.types import Observation, Pose2D
 from rigbench.scenarios.context import RunContext
 from rigbench.scenarios.families.common.trajectory import path_length_m
+from rigbench.scenarios.families.slam.colour_bound import ColourSamples
 from rigbench.scenarios.families.slam.host import SlamHostOutput
 from rigbench.scenarios.families.slam.loop_metrics import (
     checkpoint_errors,
@@ -137,6 +139,24 @@ class SlamScorer:
         self._goals_reached = 0
         self._goals_given_up = 0
         self.grid = true_grid(ctx)  # the scene is static: rasterised once
+        self._colours = self._colour_samples(ctx, classes) if spec.sensors.segmentation else {}
+
+    def _colour_samples(self, ctx: RunContext, classes: GeomClasses) -> dict[str, ColourSamples]:
+        """Per floor camera, the samples of the colour oracles (colour_bound.py), on the pixels its classifier
+        samples."""
+        from rigbench.algorithms.slam.free_space import FreeSpaceClassifier
+        from rigbench.scenarios.families.slam.calibration import ensure_calibration
+        from rigbench.scenarios.families.slam.host import node_params
+
+        model = ctx.world.model
+        floor_geom = (classes.cls == GeomClasses.STATIC) & (model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
+        self._free_space = dict(node_params(ctx).floor)
+        out = {}
+        for name, params in self._free_space.items():
+            homography = ensure_calibration(ctx.spec.world.robot, self.entries[name])
+            classifier = FreeSpaceClassifier(homography, ctx.calibration[name].intrinsics, params)
+            out[name] = ColourSamples(classifier.pixels, classifier.pixel_cells, floor_geom, self._obstacle_geom)
+        return out
 
     # -- per tick ----------------------------------------------------------------------------------------------------
     def observe(self, obs: Observation, truth: Truth, output: object) -> dict[str, float]:
@@ -154,6 +174,10 @@ class SlamScorer:
         if not isinstance(output, SlamHostOutput):
             return {}
         node = output.node
+        for name, samples in self._colours.items():
+            frame, segmentation = obs.frames.get(name), truth.segmentation.get(name)
+            if frame is not None and segmentation is not None:  # the node classified this frame at this tick
+                samples.add(frame.image, segmentation, node.local_maps[name].llr.reshape(-1))
         self._last_node = node
         series: dict[str, float] = {}
         p = truth.base_pose
@@ -237,6 +261,11 @@ class SlamScorer:
         for camera in self.slam.floor_cameras:
             metrics.update(map_metric_values(self._map_scores(self._last_node, camera),
                                              self.entries[camera].floor_preset))
+        for camera, samples in self._colours.items():
+            params = self._free_space[camera]
+            bound = samples.bound(params.n_gaussians, params.min_variance, params.random_state)
+            if bound is not None:
+                metrics.update(bound.metric_values(self.entries[camera].floor_preset))
         if self.slam.nav is not None:
             metrics["explored_fraction"] = self._explored_fraction(self._last_node)
             metrics["explored_area_m2_60s"] = self._explored_60
