@@ -9,13 +9,13 @@ well. Appearance-based obstacle detection has long used colour histograms of the
 
 The model is mass per bin. ln p(X | F) is a bin's share of the mass over the bin's volume (0..255 units, as the
 Gaussians' densities), floored at MIN_LLR below the uniform obstacle density so that an empty bin is strong obstacle
-evidence but finite. It starts from the first frame's Gaussians (learn_floor_model), their density at the bin
-centres, with the steady-state mass: the start-up is the paper's. An update adds one update's worth of mass (its
+evidence but finite. It starts from the first frame's Gaussians (learn_floor_model), their mean density over each
+bin, with the steady-state mass: the start-up is the paper's model, binned (coarser: histogram_from). An update adds one update's worth of mass (its
 training colours' histogram, normalised) after decaying every bin by histogram_decay.
 
-Measured on 2026-12-24 with the driven-over training (the README's findings): the far camera called 20 % of the
+Measured on 2026-12-24 with the driven-over training (the README's findings): the far camera called 21 % of the
 obstacle pixels floor where the histogram of the true floor colours calls 8 %, the maps were about the mixture's,
-and on one of two nav/goal_pairs seeds the robot never left its start. Off by default.
+and on both nav/goal_pairs seeds false obstacles walled the robot in. Off by default.
 
 numpy only; nothing here reads ground truth.
 """
@@ -33,6 +33,7 @@ from rigbench.algorithms.slam.types import SlamInputError
 BIN_LEVELS = 8  # 32 bins per channel: the colour oracle's
 _BINS = 256 // BIN_LEVELS
 _LOG_BIN_VOLUME = 3.0 * math.log(BIN_LEVELS)
+SUB_SAMPLES = 4  # per channel, across a bin, for the start-up model (histogram_from)
 UNIFORM_LOG_DENSITY = -3.0 * math.log(256.0)
 # An empty bin's ln p(X | F): this far below the uniform obstacle density, so an llr of -MIN_LLR at worst (finite,
 # as the fused maps need; clipped per keyframe there anyway): chosen.
@@ -81,9 +82,16 @@ class HistogramFloorModel:
 
 
 def histogram_from(log_likelihood, total_mass: float) -> HistogramFloorModel:
-    """The histogram of a density (a function of (N, 3) colours giving ln p), by its value at the bin centres."""
-    log_p = np.asarray(log_likelihood(bin_centres()), np.float64)
-    share = np.exp(log_p - log_p.max())
+    """The histogram of a density (a function of (N, 3) colours giving ln p): each bin's mass is the density's mean
+    over SUB_SAMPLES^3 points spread evenly across the bin (its value at the centres alone gave the same within
+    0.2 %). Binned, the first Gaussians of nav/goal_pairs (3 - 4 levels wide, narrower than a bin) made
+    17 % of the first far frame's pixels obstacle where they made 9 %: a coarser start-up than the paper's."""
+    offsets = (np.arange(SUB_SAMPLES) + 0.5) * (BIN_LEVELS / SUB_SAMPLES) - 0.5 * BIN_LEVELS
+    sub = np.stack(np.meshgrid(offsets, offsets, offsets, indexing="ij"), axis=-1).reshape(-1, 3)
+    centres = bin_centres()
+    share = np.zeros(len(centres))
+    for d in sub:  # one sub-point of every bin at a time: 32^3 evaluations each
+        share += np.exp(np.asarray(log_likelihood(centres + d), np.float64) - UNIFORM_LOG_DENSITY)
     return HistogramFloorModel(total_mass * share / share.sum())
 
 

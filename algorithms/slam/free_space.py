@@ -173,8 +173,8 @@ class FreeSpaceParams:
     driven_body_m: tuple[float, float, float] | None = None
     # The floor likelihood p(X | F): "gaussians", eq. 3's mixture of n_gaussians, or "histogram" (ours;
     # algorithms/slam/floor_histogram.py), a 32^3-bin colour histogram started from the first frame's mixture. Off:
-    # trained on the floor driven over it mapped about as the mixture does, and on one of two nav/goal_pairs seeds
-    # the robot never left its start (measured 2026-12-24, in the README's findings).
+    # trained on the floor driven over it mapped about as the mixture does, and on both nav/goal_pairs seeds false
+    # obstacles walled the robot in (measured 2026-12-24, in the README's findings).
     floor_model: str = "gaussians"
     # The histogram's mass decay per update: a memory of 1 / (1 - 0.99) = 100 updates, some 10^4 - 10^5 colours,
     # enough to fill the few hundred bins a floor's colours take (the mixture's 10 updates would leave most of them
@@ -599,7 +599,7 @@ class FreeSpaceClassifier:
         Args:
           image: (H, W, 3) uint8 RGB floor-camera frame, row 0 at the top, of the intrinsics' size.
           update: update the model afterwards, from this frame's confident cells or (train_on "driven") from the
-            stored colours the body now covers.
+            stored colours of the floor the body has since passed over.
           odom: the wheel-odometry pose of the base at this frame; needed by train_on "driven".
         Returns:
           LocalMap in the base frame: llr (rows, cols) float32, NaN for cells the camera does not see.

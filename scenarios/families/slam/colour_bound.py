@@ -12,8 +12,8 @@ saw it). `*_obstacle_as_floor` is the fraction of obstacle pixels called floor (
 `*_floor_as_obstacle` the fraction of floor pixels called obstacle (false obstacles). `colour_method_*` is the
 run's own classifier on the odd-frame pixels to which its local map gives evidence (llr > 0 floor, < 0 obstacle;
 the pixels it occluded or dropped as specks are left out, so these are mostly the obstacles' feet and lower edges,
-a harder subset than the oracles'): a method far from the oracles is held back by its training or its model; one
-near them, by the scene's colours.
+not quite the oracles' pixels): a method far from the oracles is held back by its training or its model; one near
+them, by the scene's colours.
 
 Decisions:
 - Floor pixels show a plane geom, obstacle pixels a static geom that is not a plane (the scorer's obstacles);
@@ -34,8 +34,6 @@ EVERY = 5
 PIXEL_STRIDE = 4
 BIN_LEVELS = 8
 FIT_SAMPLES = 100_000  # floor colours the mixture is fitted on (evenly strided among the training half)
-# ln p(X | O) of the uniform obstacle model over the 8-bit RGB cube (algorithms/slam/free_space.py uses the same).
-_UNIFORM_LOG_DENSITY = -3.0 * math.log(256.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -107,6 +105,8 @@ def colour_bound(rgb: npt.NDArray[np.uint8], is_obstacle: npt.NDArray[np.bool_],
     rgb: (N, 3) uint8; is_obstacle, test: (N,) bool. None where a half has no floor or no obstacle sample."""
     from sklearn.mixture import GaussianMixture
 
+    from rigbench.algorithms.slam.free_space import OBSTACLE_LOG_LIKELIHOOD  # the uniform obstacle density, ln
+
     train_floor = rgb[~test & ~is_obstacle]
     test_floor, test_obstacle = rgb[test & ~is_obstacle], rgb[test & is_obstacle]
     if min(len(train_floor), len(test_floor), len(test_obstacle)) < 10 * n_gaussians:
@@ -116,7 +116,7 @@ def colour_bound(rgb: npt.NDArray[np.uint8], is_obstacle: npt.NDArray[np.bool_],
                           random_state=random_state).fit(fit.astype(np.float64))
 
     def gmm_floor(x: npt.NDArray[np.uint8]) -> npt.NDArray[np.bool_]:
-        return gmm.score_samples(x.astype(np.float64)) > _UNIFORM_LOG_DENSITY
+        return gmm.score_samples(x.astype(np.float64)) > OBSTACLE_LOG_LIKELIHOOD
 
     n = 256 // BIN_LEVELS
 
@@ -128,7 +128,7 @@ def colour_bound(rgb: npt.NDArray[np.uint8], is_obstacle: npt.NDArray[np.bool_],
     # density in 0..255 units: a bin's share over its volume; floor where it beats the uniform obstacle density
     with np.errstate(divide="ignore"):
         log_density = np.log(counts / len(train_floor)) - 3.0 * math.log(BIN_LEVELS)
-    hist_floor_bin = log_density > _UNIFORM_LOG_DENSITY
+    hist_floor_bin = log_density > OBSTACLE_LOG_LIKELIHOOD
     return ColourBound(
         gmm_obstacle_as_floor=float(gmm_floor(test_obstacle).mean()),
         gmm_floor_as_obstacle=float(1.0 - gmm_floor(test_floor).mean()),

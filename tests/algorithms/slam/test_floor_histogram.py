@@ -30,12 +30,12 @@ def _gaussian(sigma: float = 6.0) -> FloorModel:
     return FloorModel(TILE.copy(), (sigma**2 * np.eye(3))[None], np.array([9.0]))
 
 
-def test_it_starts_as_the_gaussians_at_the_bin_centres() -> None:
+def test_it_starts_as_the_gaussians_binned() -> None:
     gaussian = _gaussian()
     hist = histogram_from(gaussian.log_likelihood, 9.0)
     assert hist.masses[0] == pytest.approx(9.0)
     centre = (np.floor(TILE / BIN_LEVELS) + 0.5) * BIN_LEVELS
-    # a bin's density is its share over its volume: within the Gaussian's variation across one bin of the centre
+    # a bin's density is the Gaussian's mean over the bin: within its variation across one bin of the centre
     assert float(hist.log_likelihood(TILE)[0]) == pytest.approx(float(gaussian.log_likelihood(centre)[0]), abs=0.5)
     assert float(hist.log_likelihood(np.array([[45, 45, 50]]))[0]) == pytest.approx(UNIFORM_LOG_DENSITY - MIN_LLR)
 
