@@ -77,11 +77,17 @@ class PlannerParams:
     # through a 0.88 m passage then runs down its middle. Chosen: a band as wide as the robot's radius.
     clearance_band_m: float = 0.3
     clearance_cost: float = 2.0
+    # Ours (0, the default: off): a goal the map puts in or within the inflation distance of an obstacle, or cuts
+    # off from the robot, is planned to instead at the reachable planning cell nearest to it whose centre lies within
+    # this distance, as nav2's planners take a goal tolerance. A false obstacle near a goal then no longer gives the
+    # goal up; a navigator that counts a goal reached within its own tolerance needs this one smaller by half a cell.
+    goal_tolerance_m: float = 0.0
 
     def __post_init__(self) -> None:
         if not (self.robot_radius_m > 0 and self.margin_m >= 0 and self.cell_m > 0
-                and self.clearance_band_m > 0 and self.clearance_cost >= 0):
-            raise ValueError(f"planner parameters must be positive (margin and clearance cost may be 0): {self}")
+                and self.clearance_band_m > 0 and self.clearance_cost >= 0 and self.goal_tolerance_m >= 0):
+            raise ValueError(f"planner parameters must be positive (margin, clearance cost and goal tolerance may be "
+                             f"0): {self}")
         if self.unknown_cost is not None and not self.unknown_cost >= 1.0:
             raise ValueError(f"unknown_cost must be None (forbidden) or >= 1 (no cheaper than FREE), got "
                              f"{self.unknown_cost}")
@@ -239,19 +245,34 @@ class GridPlanner:
           labels, geometry: the label grid `trav` was made from (for the goal's own label).
         Raises:
           GoalError: the goal is outside the map, on or within the inflation distance of an obstacle, on unknown
-            floor while unknown is forbidden, or not connected to the robot.
+            floor while unknown is forbidden, or not connected to the robot (the last three only where no reachable
+            cell lies within goal_tolerance_m of it).
           StartError: see `costs_from`.
+        Returns:
+          The path, ending at the goal, or at the centre of the cell planned to instead (goal_tolerance_m).
         """
         start_xy = np.asarray(start_xy_m, np.float64).reshape(2)
         goal_xy = np.asarray(goal_xy_m, np.float64).reshape(2)
-        self._check_goal(trav, goal_xy, labels, geometry)
+        try:
+            self._check_goal(trav, goal_xy, labels, geometry)
+            refused = None
+        except GoalError as err:
+            if err.problem == "outside" or self.params.goal_tolerance_m == 0:
+                raise
+            refused = err
         costs, predecessors, start = self.costs_from(trav, start_xy)
         goal_rc = cells_of(trav.geometry, goal_xy)[0]
-        if not np.isfinite(costs[goal_rc[0], goal_rc[1]]):
-            raise GoalError("unreachable", f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f}) m is unreachable from "
-                            f"({start_xy[0]:.2f}, {start_xy[1]:.2f}) m: no traversable path on the map (obstacles "
-                            f"inflated by {self.params.inflation_m:.2f} m"
-                            f"{'' if self.params.unknown_cost is not None else ', unknown floor forbidden'})")
+        end_xy = goal_xy
+        if refused is not None or not np.isfinite(costs[goal_rc[0], goal_rc[1]]):
+            near = self._reachable_near(trav, costs, goal_xy)
+            if near is None:
+                if refused is not None:
+                    raise refused
+                raise GoalError("unreachable", f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f}) m is unreachable from "
+                                f"({start_xy[0]:.2f}, {start_xy[1]:.2f}) m: no traversable path on the map "
+                                f"(obstacles inflated by {self.params.inflation_m:.2f} m"
+                                f"{'' if self.params.unknown_cost is not None else ', unknown floor forbidden'})")
+            goal_rc, end_xy = near
         cols = trav.geometry.shape[1]
         goal = int(goal_rc[0]) * cols + int(goal_rc[1])
         flat = [goal]
@@ -263,11 +284,34 @@ class GridPlanner:
         centres_xy = (np.column_stack([flat_path % cols, flat_path // cols]) + 0.5) * trav.geometry.resolution_m \
             + np.asarray(trav.geometry.origin_xy_m)
         # The exact start and goal replace their cells' centres (a start and goal in one cell: a single segment).
-        points_xy = np.vstack([start_xy, centres_xy[1:-1], goal_xy])
+        points_xy = np.vstack([start_xy, centres_xy[1:-1], end_xy])
         cell_costs = trav.cost.reshape(-1)[flat_path]
         waypoints = _line_of_sight(trav, points_xy, cell_costs)
         length_m = float(np.linalg.norm(np.diff(waypoints, axis=0), axis=1).sum())
         return Path(waypoints, length_m, float(costs[goal_rc[0], goal_rc[1]]))
+
+    def _reachable_near(self, trav: Traversability, costs: npt.NDArray[np.float64], goal_xy: npt.NDArray[np.float64]
+                        ) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.float64]] | None:
+        """The reachable planning cell whose centre is nearest to the goal within goal_tolerance_m (the cheaper path
+        among equally near ones), as (row, col) and its centre; None where there is none."""
+        g = trav.geometry
+        if self.params.goal_tolerance_m == 0:
+            return None
+        reach = int(np.ceil(self.params.goal_tolerance_m / g.resolution_m)) + 1
+        rc = cells_of(g, goal_xy)[0]
+        r0, r1 = max(rc[0] - reach, 0), min(rc[0] + reach + 1, g.shape[0])
+        c0, c1 = max(rc[1] - reach, 0), min(rc[1] + reach + 1, g.shape[1])
+        rr, cc = np.nonzero(np.isfinite(costs[r0:r1, c0:c1]))
+        if len(rr) == 0:
+            return None
+        rr, cc = rr + r0, cc + c0
+        centres = (np.column_stack([cc, rr]) + 0.5) * g.resolution_m + np.asarray(g.origin_xy_m)
+        d_m = np.linalg.norm(centres - goal_xy, axis=1)
+        within = d_m <= self.params.goal_tolerance_m
+        if not within.any():
+            return None
+        k = np.flatnonzero(within)[np.lexsort((costs[rr[within], cc[within]], d_m[within]))[0]]
+        return np.array([rr[k], cc[k]]), centres[k]
 
     def _check_goal(self, trav: Traversability, goal_xy: npt.NDArray[np.float64], labels: npt.NDArray[np.int8],
                     geometry: GridGeometry) -> None:

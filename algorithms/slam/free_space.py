@@ -53,7 +53,7 @@ from sklearn.mixture import GaussianMixture
 
 from rigbench.algorithms.slam.driven_floor import BodyRect, DrivenFloorSamples
 from rigbench.algorithms.slam.floor_calibration import FloorHomography
-from rigbench.algorithms.slam.floor_histogram import HistogramFloorModel, histogram_from, update_histogram
+from rigbench.algorithms.slam.floor_histogram import HistogramFloorModel, histogram_starting_at, update_histogram
 from rigbench.algorithms.slam.morphology import binary_opening
 from rigbench.algorithms.slam.types import GridGeometry, LocalMap, SlamInputError
 from rigbench.algorithms.types import CameraIntrinsics, Pose2D
@@ -172,9 +172,10 @@ class FreeSpaceParams:
     # The body for "driven": (front, rear, half width) in metres about the base (the host fills it from the robot).
     driven_body_m: tuple[float, float, float] | None = None
     # The floor likelihood p(X | F): "gaussians", eq. 3's mixture of n_gaussians, or "histogram" (ours;
-    # algorithms/slam/floor_histogram.py), a 32^3-bin colour histogram started from the first frame's mixture. Off:
-    # trained on the floor driven over it mapped about as the mixture does, and on both nav/goal_pairs seeds false
-    # obstacles walled the robot in (measured 2026-12-24, in the README's findings).
+    # algorithms/slam/floor_histogram.py), a 32^3-bin colour histogram of the training colours, mixed with the first
+    # frame's Gaussians as fitted until it outweighs them. Off (measured 2026-12-24, in the README's findings): with
+    # the paper's confident cells it shrinks onto the colours it already holds and walls the robot in; trained on the
+    # floor driven over, nav/goal_pairs gives up far fewer goals, but the explorations collide more.
     floor_model: str = "gaussians"
     # The histogram's mass decay per update: a memory of 1 / (1 - 0.99) = 100 updates, some 10^4 - 10^5 colours,
     # enough to fill the few hundred bins a floor's colours take (the mixture's 10 updates would leave most of them
@@ -268,6 +269,11 @@ class FloorModel:
             per_gaussian[j] = self._log_norm[j] - 0.5 * np.einsum("ij,ij->i", z, z)
         top = per_gaussian.max(axis=0)
         return top + np.log(np.exp(per_gaussian - top).sum(axis=0))
+
+    @property
+    def peak_log_density(self) -> float:
+        """An upper bound on max ln p(X | F): the log of the sum of every Gaussian's peak."""
+        return float(np.logaddexp.reduce(self._log_norm.astype(np.float64)))
 
 
 def learn_floor_model(rgb: npt.NDArray, params: FreeSpaceParams) -> FloorModel:
@@ -612,7 +618,7 @@ class FreeSpaceClassifier:
             self._model = learn_floor_model(self.learning_pixels(image), self._params)
             if self._params.floor_model == "histogram":
                 decay = self._params.histogram_decay
-                self._model = histogram_from(self._model.log_likelihood, decay / (1.0 - decay))
+                self._model = histogram_starting_at(self._model, decay / (1.0 - decay))
         rgb = image.reshape(-1, 3)[self._pixels]
         llr_pixel = np.empty(len(self._pixels) + 1, np.float32)
         llr_pixel[:-1] = floor_llr(self._model, rgb, self._params)

@@ -74,7 +74,10 @@ def nav_node(ctx: RunContext) -> NavNode:
                     max_yaw_accel_rad_s2=robot.max_yaw_accel_rad_s2, goal_tolerance_m=nav.goal_tolerance_m,
                     footprint=Footprint.of_body(robot.body_length_m, robot.body_width_m, robot.body_centre_x_m))
     explorer_params = ExplorerParams()
-    planner = GridPlanner(explorer_params.planner)
+    planner_params = explorer_params.planner
+    if nav.plan_near_goal:  # a cell planned to instead must lie within the navigator's own tolerance of the goal
+        planner_params = replace(planner_params, goal_tolerance_m=nav.goal_tolerance_m - 0.5 * planner_params.cell_m)
+    planner = GridPlanner(planner_params)
     if nav.mode == "explore":
         goals = Explorer(explorer_params, np.random.default_rng([ctx.seed, EXPLORER_STREAM]))
     else:

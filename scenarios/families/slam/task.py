@@ -45,6 +45,9 @@ class NavSpec(_Strict):
                                   "built in this scene from this spawn")
     plan_on_shadow: bool = Field(False, description="the planner reads the floor hidden behind obstacles' feet "
                                  "(slam.free_space.shadow_m) as obstacle, as DWA does (NavNodeParams)")
+    plan_near_goal: bool = Field(False, description="a goal the map puts in or near an obstacle, or cuts off, is "
+                                 "planned to at the nearest reachable cell within goal_tolerance_m less half a "
+                                 "planning cell (PlannerParams.goal_tolerance_m; ours)")
 
 
 class SlamSpec(_Strict):

@@ -104,6 +104,32 @@ def test_goal_outside_the_map_or_in_an_obstacle(goal: tuple[float, float], probl
     assert err.value.problem == problem, str(err.value)
 
 
+def test_a_goal_near_an_obstacle_is_planned_to_within_the_goal_tolerance() -> None:
+    """nav2's goal tolerance: a goal the map puts within the inflation distance of the wall, or on it, is planned to
+    at the nearest reachable cell within goal_tolerance_m; one with no such cell is still refused."""
+    labels = room(gap_y_m=(1.6, 2.5))
+    planner = GridPlanner(PlannerParams(goal_tolerance_m=0.275))
+    for goal in ((2.7, 0.5), (2.2, 0.5)):  # 0.2 m from either face of the wall: within the 0.31 m
+        path = planner.plan((1.0, 0.5), goal, labels, GEOMETRY)
+        end = path.waypoints_xy_m[-1]
+        assert np.linalg.norm(end - goal) <= 0.275
+        # the end keeps the inflation distance (less the pooling slack of the test above) from every obstacle
+        d_m = cKDTree(obstacle_xy(labels)).query(sample_path(path.waypoints_xy_m))[0]
+        assert d_m.min() >= planner.params.inflation_m + 0.5 * RES_M - 0.5 * planner.params.cell_m
+        assert (end[0] < 2.4) == (goal[0] < 2.4)  # on the goal's side of the wall
+    with pytest.raises(GoalError) as err:  # on the wall: the nearest cell the robot may stand on is 0.36 m away
+        planner.plan((1.0, 0.5), (2.45, 0.5), labels, GEOMETRY)
+    assert err.value.problem == "obstacle"
+    with pytest.raises(GoalError) as err:  # nothing reachable within 0.275 m of a point 0.6 m into a closed room
+        planner.plan((1.0, 1.5), (3.2, 1.5), room(gap_y_m=None), GEOMETRY)
+    assert err.value.problem == "unreachable"
+    with pytest.raises(GoalError) as err:
+        planner.plan((1.0, 0.5), (6.0, 1.0), labels, GEOMETRY)
+    assert err.value.problem == "outside"
+    with pytest.raises(ValueError, match="goal tolerance"):
+        PlannerParams(goal_tolerance_m=-0.1)
+
+
 def test_unknown_floor_forbidden_or_allowed_at_a_cost() -> None:
     labels = room(gap_y_m=(1.6, 2.5))
     labels[2:-2, 60:120] = UNKNOWN  # the only way to the gap crosses unmapped floor

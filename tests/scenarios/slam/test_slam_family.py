@@ -35,6 +35,7 @@ from rigbench.scenarios.runner import run
     ("slam/manual_loop", ["slam.occupancy.llr_clip=0"], "slam.occupancy", "must be positive"),
     ("slam/manual_loop", ["slam.method.beta_m=-1"], "slam.method", "must be positive"),
     ("nav/explore", ["slam.nav.plan_on_shadow=maybe"], "slam.nav.plan_on_shadow", "boolean"),
+    ("nav/goal_pairs", ["slam.nav.plan_near_goal=maybe"], "slam.nav.plan_near_goal", "boolean"),
 ])
 def test_bad_slam_sections_name_the_field(scenario: str, overrides: list[str], field: str, words: str) -> None:
     with pytest.raises(ScenarioError) as info:
@@ -58,6 +59,17 @@ def short_drive(tmp_path_factory) -> tuple:
     result = run(load("slam/manual_loop", ["duration_s=20"]), out_dir=folder, rerun_path=folder / "run.rrd")
     assert result.error is None, result.traceback
     return result, folder
+
+
+@pytest.mark.parametrize("near", [True, False])
+def test_plan_near_goal_gives_the_planner_the_navigators_tolerance_less_half_a_cell(near: bool) -> None:
+    from types import SimpleNamespace
+
+    from rigbench.scenarios.families.slam.host import nav_node
+
+    spec = load("nav/goal_pairs", [f"slam.nav.plan_near_goal={str(near).lower()}", "slam.nav.goal_tolerance_m=0.4"])
+    planner = nav_node(SimpleNamespace(spec=spec, seed=0)).navigator.planner.params
+    assert planner.goal_tolerance_m == pytest.approx(0.4 - 0.5 * planner.cell_m if near else 0.0)
 
 
 def test_the_host_gives_driven_training_the_robots_body_and_odometry() -> None:
