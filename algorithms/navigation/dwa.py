@@ -96,6 +96,13 @@ class DwaParams:
     # The final goal counts as reached within this: above paper 004 Table I's SLAM checkpoint errors (10.77 cm at
     # most), so SLAM noise cannot make the robot hunt for its goal: chosen.
     goal_tolerance_m: float = 0.15
+    # How to brake (ours; off by default): False commands the measured speed less one period's deceleration, True a
+    # stop, which the base's drive slews at its acceleration limits (sim/drive.py, as the Pioneer's firmware does with
+    # its deceleration parameter). The measured speed is the odometry's mean over 0.1 s and lags the wheels, so the
+    # first brakes at about half the limit (0.13 m/s^2 of the Pioneer's 0.3, traced in the README's findings) and
+    # the robot met desk legs and chair bases still moving; a stop brakes at the limit, and on a map with many false
+    # obstacles stops at each of them (measured, in the same findings).
+    brake_to_stop: bool = False
 
     def __post_init__(self) -> None:
         positive = (self.max_v_m_s, self.max_omega_rad_s, self.max_accel_m_s2, self.max_yaw_accel_rad_s2,
@@ -233,8 +240,11 @@ class DynamicWindow:
         return DwaResult(WheelCommand(float(v[k]), float(w[k])), arcs, velocities, scores, k)
 
     def brake(self, velocity: tuple[float, float]) -> WheelCommand:
-        """Full braking for one period: each velocity towards zero by its acceleration limit."""
+        """Full braking for one period: each velocity towards zero by its acceleration limit (brake_to_stop: a stop,
+        which the drive slews at those limits)."""
         p = self.params
+        if p.brake_to_stop:
+            return WheelCommand(0.0, 0.0)
         dv, dw = p.max_accel_m_s2 * p.control_period_s, p.max_yaw_accel_rad_s2 * p.control_period_s
         v0, w0 = float(velocity[0]), float(velocity[1])
         return WheelCommand(float(np.sign(v0) * max(abs(v0) - dv, 0.0)), float(np.sign(w0) * max(abs(w0) - dw, 0.0)))

@@ -22,7 +22,10 @@ under the body): anything standing on the ray there would have been hit, and a s
 detour) is dropped instead. A collision is what this cannot tell: pushing against a desk leg, the wheels slip and
 the odometry runs on past it. Releasing only what has passed behind the body's rear edge needs the odometry to run
 on by the body's length for that; a first version released what lay under the body, and a desk leg's colour came in
-at a collision (traced on nav/explore, seed 0).
+at a collision (traced on nav/explore, seed 0). The skid at an impact also moves the odometry frame under the samples
+already stored, so that the robot, driving on, later passes over their odometry-frame points and not over the floor
+their pixels saw: a sample not released within MAX_AGE_S of its capture (a robot stalled against something waits that
+long) is dropped.
 
 numpy only; nothing here reads ground truth (poses are wheel odometry).
 """
@@ -54,6 +57,15 @@ STRIDE = 2
 # At most this many records live (the oldest go first): 2.4 m of driving at RECORD_SPACING_M, longer than the
 # farthest sample (MAX_AHEAD_M) takes to come under the body.
 MAX_RECORDS = 60
+# A record is dropped once it is older than this, unreleased: the navigator takes a robot that has moved under 5 cm
+# in 8 s of driving for one pushing against something (algorithms/navigation/navigator.py's stall window), and
+# pushing, the wheels skid and the odometry runs on and turns where the base does not. A sample held that long may
+# have waited through such a skid, and its odometry-frame point no longer lies where its pixel saw the floor: traced
+# on nav/explore (seed 4, histogram floor model, 2026-12-25), the robot hit the grey pillar at 20 s, the odometry
+# ran 0.3 m on and 0.24 rad round, and at 55 s, turning there, it released 4,700 samples captured before the impact
+# whose true points lay inside the pillar (the pillar's colour was 7 % of the colours released in 160 s, against
+# 0.4 % of the floor's own). Driving on, a sample 2 m ahead comes behind the body within 8 s at 0.3 m/s: chosen.
+MAX_AGE_S = 8.0
 # The sweep grid: when each cell was last under the body, in a window about the robot, re-centred when the robot is
 # more than a quarter of it from the centre (the chords of the live records lie within 2.4 m + MAX_AHEAD_M of it).
 SWEEP_RESOLUTION_M = 0.02
@@ -140,13 +152,14 @@ class _SweepGrid:
 
 class DrivenFloorSamples:
     """The stored strips and their release (module docstring). State: the sweep grid, the frame count, the live
-    records' capture poses and frames, and their samples' odometry-frame points and colours."""
+    records' capture poses, stamps and frames, and their samples' odometry-frame points and colours."""
 
     def __init__(self, body: BodyRect) -> None:
         self._body = body
         self._sweep = _SweepGrid(body)
         self._frame = 0
         self._poses = np.zeros((0, 3))  # (R, 3) capture poses of the live records, oldest first
+        self._stamps_s = np.zeros(0)  # (R,) their capture stamps
         self._record_frames = np.zeros(0, np.int64)  # (R,) their frame numbers (which identify them)
         self._sample_frame = np.zeros(0, np.int64)  # (S,) the frame of each sample's record
         self._sample_start = np.zeros((0, 2))  # (S, 2) its chord's start: the body's front at the capture pose
@@ -166,10 +179,10 @@ class DrivenFloorSamples:
         return (keep & (np.abs(centres_m[..., 1]) <= self._body.half_width_m)
                 & (centres_m[..., 0] <= MAX_AHEAD_M) & (centres_m[..., 0] > self._body.front_m))
 
-    def release(self, pose_xyt: npt.ArrayLike) -> npt.NDArray[np.uint8]:
-        """Marks the body's floor at this frame, and returns (N, 3) the colours of the samples now behind the body's
-        rear edge whose chord it has swept since their capture (each once; one whose chord it has not swept is
-        dropped). Records the robot has driven past end."""
+    def release(self, pose_xyt: npt.ArrayLike, stamp_s: float) -> npt.NDArray[np.uint8]:
+        """Marks the body's floor at this frame (odometry pose, stamp), and returns (N, 3) the colours of the samples
+        now behind the body's rear edge whose chord it has swept since their capture (each once; one whose chord it
+        has not swept is dropped). Records the robot has driven past end, and so do records older than MAX_AGE_S."""
         pose = np.asarray(pose_xyt, np.float64)
         self._frame += 1
         self._sweep.mark(pose, self._frame)
@@ -177,8 +190,9 @@ class DrivenFloorSamples:
             c, s = np.cos(self._poses[:, 2]), np.sin(self._poses[:, 2])
             forward_m = c * (pose[0] - self._poses[:, 0]) + s * (pose[1] - self._poses[:, 1])
             passed = forward_m - self._body.rear_m > MAX_AHEAD_M  # the record's farthest sample is behind the body
-            if passed.any():
-                self._keep_records(~passed)
+            ended = passed | (stamp_s - self._stamps_s > MAX_AGE_S)
+            if ended.any():
+                self._keep_records(~ended)
         if len(self._xy_m) == 0:
             return np.zeros((0, 3), np.uint8)
         # Behind the body's rear: the whole body has passed over it (or, where it has not swept it, never will
@@ -199,9 +213,10 @@ class DrivenFloorSamples:
             self._sample_frame[keep], self._sample_start[keep], self._xy_m[keep], self._rgb[keep])
         return rgb
 
-    def add(self, pose_xyt: npt.ArrayLike, xy_base_m: npt.NDArray[np.float64], rgb: npt.NDArray[np.uint8]) -> None:
+    def add(self, pose_xyt: npt.ArrayLike, stamp_s: float, xy_base_m: npt.NDArray[np.float64],
+            rgb: npt.NDArray[np.uint8]) -> None:
         """Stores a frame's strip, after its release: (N, 2) cell centres in the base frame at pose (x, y, theta) and
-        their colours, unless the base has hardly moved since the last record."""
+        their colours, captured at stamp_s, unless the base has hardly moved since the last record."""
         pose = np.asarray(pose_xyt, np.float64)
         if len(self._poses):
             last = self._poses[-1]
@@ -213,6 +228,7 @@ class DrivenFloorSamples:
         # The chords start a sweep cell inside the body's front, which this frame's mark has swept.
         front = _to_odom(pose, np.array([[self._body.front_m - COVER_MARGIN_M - SWEEP_RESOLUTION_M, 0.0]]))
         self._poses = np.vstack([self._poses, pose[None]])
+        self._stamps_s = np.append(self._stamps_s, float(stamp_s))
         self._record_frames = np.append(self._record_frames, self._frame)
         self._sample_frame = np.concatenate([self._sample_frame, np.full(len(xy_base_m), self._frame)])
         self._sample_start = np.vstack([self._sample_start, np.repeat(front, len(xy_base_m), axis=0)])
@@ -220,7 +236,8 @@ class DrivenFloorSamples:
         self._rgb = np.vstack([self._rgb, np.asarray(rgb, np.uint8).reshape(-1, 3)])
 
     def _keep_records(self, keep: npt.NDArray[np.bool_]) -> None:
-        self._poses, self._record_frames = self._poses[keep], self._record_frames[keep]
+        self._poses, self._stamps_s, self._record_frames = (self._poses[keep], self._stamps_s[keep],
+                                                            self._record_frames[keep])
         samples = np.isin(self._sample_frame, self._record_frames)
         self._sample_frame, self._sample_start, self._xy_m, self._rgb = (
             self._sample_frame[samples], self._sample_start[samples], self._xy_m[samples], self._rgb[samples])

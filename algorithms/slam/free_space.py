@@ -120,6 +120,22 @@ class FreeSpaceParams:
     # depth: a 6 cm chair base 1.5 m ahead about 20 (its front and top), a 4 cm mark there at most 3. A run with no
     # floor pixel above or below it in its column (cut by the grid's edge) is kept: its extent is unknown.
     drop_mark_runs: bool = False
+    # Standing runs (ours; 0, the default: off): in every image column, the pixels from the top of the image down to
+    # the first pixel whose llr is at least standing_llr are taken to stand up, and those among them the model calls
+    # floor (llr in [0, standing_llr)) get obstacle evidence, llr - standing_llr, instead. Why: a floor has rarer
+    # colours of its own (flecks, scuffs, grout), and a model faithful to it calls an obstacle of those colours floor
+    # (the office's grey pillar: 95 % of its pixels, under a histogram of the true floor colours, or one trained on
+    # the floor driven over; traced 2026-12-25 in the README's findings). Colour alone cannot tell them apart; where
+    # they lie can: a mark on the floor has the floor's common colours above it in its column (the floor beyond it),
+    # and an obstacle that stands taller than the camera has none, up to the top of the image. Offline, on 320 far
+    # and 320 near frames of nav/explore (seed 4, the histogram driven over), 6 (odds 400 : 1) made the pillar's foot
+    # (its lowest pixel in a column) an obstacle in 84 % of the far camera's columns (17 % without) and 39 % of the
+    # near's (2 %), and 0.5 and 0.7 % more of their floor pixels obstacle; 4, 5 and 7 did worse on one or the
+    # other: chosen so. Low obstacles, with floor visible above them, are not helped. It needs the llr of the whole
+    # image: cheap with the histogram (a lookup), some 15 ms a frame with three Gaussians. In the closed loop (with
+    # the histogram driven over and the back end's closure checks; the README's findings) nav/goal_pairs met every
+    # criterion on seeds 0 and 1, and the explorations, driving twice as far, collided more: off.
+    standing_llr: float = 0.0
     # Occlusion: the floor camera sees nothing of the floor behind an obstacle. A pixel above an obstacle's lowest
     # pixel in the same image column shows the obstacle (or what stands behind it), and the homography would put it
     # on the floor further away: such cells get no evidence (NaN) instead of obstacle evidence, so an obstacle is
@@ -192,6 +208,8 @@ class FreeSpaceParams:
             raise SlamInputError(f"prior_free must be in (0, 1), got {self.prior_free}")
         if not 0.0 < self.mass_decay < 1.0:
             raise SlamInputError(f"mass_decay must be in (0, 1), got {self.mass_decay}")
+        if not self.standing_llr >= 0.0:
+            raise SlamInputError(f"standing_llr must be at least 0 (0: off), got {self.standing_llr}")
         if not self.occlusion_band_m >= 0.0:
             raise SlamInputError(f"occlusion_band_m must be at least 0, got {self.occlusion_band_m}")
         if not (self.shadow_m >= 0.0 and self.shadow_min_foot_m >= 0.0):
@@ -456,6 +474,18 @@ class FreeSpaceClassifier:
         c0 = (w - cols) // 2
         return image[h - rows:, c0:c0 + cols].reshape(-1, 3)
 
+    def _standing(self, llr_image: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
+        """The llr of the pixels in view from the (H * W,) llr of the whole image, the standing runs' floor pixels
+        given obstacle evidence (FreeSpaceParams.standing_llr)."""
+        h, w = self._intrinsics.height_px, self._intrinsics.width_px
+        threshold = np.float32(self._params.standing_llr)
+        common = llr_image.reshape(h, w) >= threshold
+        first = np.where(common.any(axis=0), common.argmax(axis=0), h)  # per column, the first common row from the top
+        llr = llr_image[self._pixels]
+        standing = (self._pixels // w) < first[self._pixels % w]  # by construction, these pixels' llr < threshold
+        llr[standing & (llr >= 0)] -= threshold
+        return llr
+
     def _drop_specks(self, llr: npt.NDArray[np.float32]) -> None:
         """Sets to 0 the obstacle cells (llr < 0) that an opening with a min_obstacle_m square removes."""
         k = int(round(self._params.min_obstacle_m / self._params.resolution_m))
@@ -599,14 +629,16 @@ class FreeSpaceClassifier:
                                     self._params.min_training_cells)
         return update_floor_model(self._model, rgb_train, self._params)
 
-    def classify(self, image: npt.NDArray[np.uint8], *, update: bool = True, odom: Pose2D | None = None) -> LocalMap:
+    def classify(self, image: npt.NDArray[np.uint8], *, update: bool = True, odom: Pose2D | None = None,
+                 stamp_s: float | None = None) -> LocalMap:
         """The local map of one floor frame (learning the model first if there is none).
 
         Args:
           image: (H, W, 3) uint8 RGB floor-camera frame, row 0 at the top, of the intrinsics' size.
           update: update the model afterwards, from this frame's confident cells or (train_on "driven") from the
             stored colours of the floor the body has since passed over.
-          odom: the wheel-odometry pose of the base at this frame; needed by train_on "driven".
+          odom: the wheel-odometry pose of the base at this frame, and stamp_s the frame's stamp; needed by train_on
+            "driven".
         Returns:
           LocalMap in the base frame: llr (rows, cols) float32, NaN for cells the camera does not see.
         """
@@ -621,7 +653,10 @@ class FreeSpaceClassifier:
                 self._model = histogram_starting_at(self._model, decay / (1.0 - decay))
         rgb = image.reshape(-1, 3)[self._pixels]
         llr_pixel = np.empty(len(self._pixels) + 1, np.float32)
-        llr_pixel[:-1] = floor_llr(self._model, rgb, self._params)
+        if self._params.standing_llr > 0:
+            llr_pixel[:-1] = self._standing(floor_llr(self._model, image.reshape(-1, 3), self._params))
+        else:
+            llr_pixel[:-1] = floor_llr(self._model, rgb, self._params)
         llr_pixel[-1] = np.nan
         self._drop_pixel_specks(llr_pixel)
         self._drop_mark_runs(llr_pixel)
@@ -629,12 +664,12 @@ class FreeSpaceClassifier:
         self._drop_specks(llr)
         shadow = self._shadow(llr, self._occlude(llr))
         if update and self._driven is not None:
-            if odom is None:
-                raise SlamInputError("train_on 'driven' needs the odometry pose of every floor frame")
+            if odom is None or stamp_s is None:
+                raise SlamInputError("train_on 'driven' needs the odometry pose and the stamp of every floor frame")
             pose = (odom.x_m, odom.y_m, odom.theta_rad)
-            self._pending.append(self._driven.release(pose))
+            self._pending.append(self._driven.release(pose, stamp_s))
             seen = np.isfinite(llr.reshape(-1)[self._strip_cells])  # NaN: occluded, the pixel shows no floor there
-            self._driven.add(pose, self._strip_xy_m[seen], rgb[self._lookup[self._strip_cells[seen]]])
+            self._driven.add(pose, stamp_s, self._strip_xy_m[seen], rgb[self._lookup[self._strip_cells[seen]]])
             # A frame releases what the body newly covers, a few to a few hundred colours: they are pooled until
             # there are min_training_cells, and then train one update (so the decay counts updates, not frames).
             if sum(len(p) for p in self._pending) >= self._params.min_training_cells:

@@ -106,7 +106,8 @@ class SlamNode:
         for name in self.floor_cameras:
             frame = obs.frames.get(name)
             if frame is not None:
-                self.local_maps[name] = self.classifiers[name].classify(frame.image, odom=self.odom)
+                self.local_maps[name] = self.classifiers[name].classify(frame.image, odom=self.odom,
+                                                                         stamp_s=frame.stamp_s)
         primary_floor = self.floor_cameras[0]
         outputs: dict[str, SlamOutput | None] = {}
         for name, backend in self.backends.items():

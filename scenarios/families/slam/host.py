@@ -72,7 +72,8 @@ def nav_node(ctx: RunContext) -> NavNode:
     robot = ROBOT_SPECS[spec.world.robot]
     dwa = DwaParams(max_omega_rad_s=robot.max_yaw_rate_rad_s, max_accel_m_s2=robot.max_accel_m_s2,
                     max_yaw_accel_rad_s2=robot.max_yaw_accel_rad_s2, goal_tolerance_m=nav.goal_tolerance_m,
-                    footprint=Footprint.of_body(robot.body_length_m, robot.body_width_m, robot.body_centre_x_m))
+                    footprint=Footprint.of_body(robot.body_length_m, robot.body_width_m, robot.body_centre_x_m),
+                    brake_to_stop=nav.brake == "stop")
     explorer_params = ExplorerParams()
     planner_params = explorer_params.planner
     if nav.plan_near_goal:  # a cell planned to instead must lie within the navigator's own tolerance of the goal

@@ -48,6 +48,9 @@ class NavSpec(_Strict):
     plan_near_goal: bool = Field(False, description="a goal the map puts in or near an obstacle, or cuts off, is "
                                  "planned to at the nearest reachable cell within goal_tolerance_m less half a "
                                  "planning cell (PlannerParams.goal_tolerance_m; ours)")
+    brake: Literal["measured", "stop"] = Field("measured", description="DWA's brake: the measured speed less one "
+                                               "period's deceleration, or a stop that the drive slews at its "
+                                               "acceleration limits (DwaParams.brake_to_stop; ours)")
 
 
 class SlamSpec(_Strict):

@@ -156,6 +156,10 @@ def test_no_admissible_arc_means_full_braking() -> None:
     assert np.all(~result.admissible[moving]) and result.chosen == -1
     assert result.command.v_m_s == pytest.approx(0.3 - PARAMS.max_accel_m_s2 * DT)
     assert result.command.omega_rad_s == pytest.approx(0.2 - PARAMS.max_yaw_accel_rad_s2 * DT)
+    # brake_to_stop: a stop, for the drive to slew at its limits, whatever the measured speed
+    stop = DynamicWindow(DwaParams(brake_to_stop=True)).plan(Pose2D(0, 0, 0), (0.3, 0.2), np.array([3.0, 0.0]), ring,
+                                                             final=False)
+    assert stop.chosen == -1 and (stop.command.v_m_s, stop.command.omega_rad_s) == (0.0, 0.0)
 
 
 def test_commands_respect_the_speed_and_acceleration_limits() -> None:

@@ -172,6 +172,45 @@ def test_a_thin_line_across_the_view_is_dropped_as_a_mark() -> None:
         assert obstacle_cells(patch, True) == obstacle_cells(patch, False) > 1000
 
 
+def _weak_floor_colour(model, params) -> np.ndarray:
+    """A colour between the tile's and a grey that the model calls floor, but not strongly (llr 1 - 4)."""
+    for t in np.linspace(0.0, 1.0, 201):
+        rgb = np.round((1 - t) * np.asarray(TILE_RGB) + t * np.array([110.0, 110.0, 110.0]))
+        if 1.0 < floor_llr(model, rgb[None], params)[0] < 4.0:
+            return rgb.astype(np.uint8)
+    raise AssertionError("no weak floor colour on the line")
+
+
+def test_a_run_of_the_floors_rarer_colour_up_to_the_top_of_the_image_stands() -> None:
+    """standing_llr (off by default): a patch of a colour the model calls floor, weakly, reaching from a foot 1.5 m
+    ahead to the top of the image (as a pillar taller than the camera does) is an obstacle at its foot; the same
+    colour as a flat mark on the floor (floor above it in its columns) stays floor, and so does the floor before it.
+    Without the setting the pillar is floor."""
+    params = replace(FreeSpaceParams.for_preset("far"), standing_llr=6.0)
+    classifier = FreeSpaceClassifier(homography("far"), intrinsics(), params)
+    classifier.classify(floor_image("far"), update=False)  # learns the model
+    weak = _weak_floor_colour(classifier.model, params)
+    (u_c, v_foot), = homography("far").project(np.array([[1.5, 0.0]]))[0]
+    pillar = floor_image("far").copy()
+    pillar[:int(v_foot), int(u_c) - 15:int(u_c) + 15] = weak
+    mark = floor_image("far").copy()
+    draw_floor(mark, analytic_homography("far"), np.array([[1.5, -0.1], [1.8, -0.1], [1.8, 0.1], [1.5, 0.1]]),
+               tuple(int(c) for c in weak))
+    centres = classifier.geometry.cell_centres_m()
+    x, y = centres[..., 0], centres[..., 1]
+    lane = (np.abs(y) < 0.05) & (np.abs(y) > 0.01)  # clear of the grout line along y = 0 (and x = 1.5: a tile edge)
+    foot, before, on_mark = lane & (x > 1.53) & (x < 1.58), lane & (x > 0.8) & (x < 1.4), lane & (x > 1.55) & (x < 1.75)
+    llr = classifier.classify(pillar, update=False).llr
+    assert foot.sum() > 10 and np.mean(llr[foot] < 0) >= 0.9
+    assert np.mean(llr[before] > 0) >= 0.95
+    assert np.mean(classifier.classify(mark, update=False).llr[on_mark] > 0) >= 0.95
+    off = FreeSpaceClassifier(homography("far"), intrinsics(), FreeSpaceParams.for_preset("far"))
+    off.classify(floor_image("far"), update=False)
+    assert np.mean(off.classify(pillar, update=False).llr[foot] > 0) >= 0.9
+    with pytest.raises(SlamInputError, match="standing_llr"):
+        replace(params, standing_llr=-1.0)
+
+
 def test_a_low_obstacle_is_kept_at_its_foot_only() -> None:
     """A patch 1.5 - 1.8 m ahead fills fewer rows than the column rule needs (occlusion_min_pixels), as a chair's
     6 cm base does: the per-run rule (occlusion_per_run, off by default) keeps its foot (occlusion_band_m) and blanks

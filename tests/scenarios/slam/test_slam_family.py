@@ -36,6 +36,7 @@ from rigbench.scenarios.runner import run
     ("slam/manual_loop", ["slam.method.beta_m=-1"], "slam.method", "must be positive"),
     ("nav/explore", ["slam.nav.plan_on_shadow=maybe"], "slam.nav.plan_on_shadow", "boolean"),
     ("nav/goal_pairs", ["slam.nav.plan_near_goal=maybe"], "slam.nav.plan_near_goal", "boolean"),
+    ("nav/goal_pairs", ["slam.nav.brake=hard"], "slam.nav.brake", "measured"),
 ])
 def test_bad_slam_sections_name_the_field(scenario: str, overrides: list[str], field: str, words: str) -> None:
     with pytest.raises(ScenarioError) as info:
@@ -70,6 +71,16 @@ def test_plan_near_goal_gives_the_planner_the_navigators_tolerance_less_half_a_c
     spec = load("nav/goal_pairs", [f"slam.nav.plan_near_goal={str(near).lower()}", "slam.nav.goal_tolerance_m=0.4"])
     planner = nav_node(SimpleNamespace(spec=spec, seed=0)).navigator.planner.params
     assert planner.goal_tolerance_m == pytest.approx(0.4 - 0.5 * planner.cell_m if near else 0.0)
+
+
+@pytest.mark.parametrize("brake", ["measured", "stop"])
+def test_the_brake_setting_reaches_dwa(brake: str) -> None:
+    from types import SimpleNamespace
+
+    from rigbench.scenarios.families.slam.host import nav_node
+
+    spec = load("nav/goal_pairs", [f"slam.nav.brake={brake}"])
+    assert nav_node(SimpleNamespace(spec=spec, seed=0)).navigator.dwa.params.brake_to_stop == (brake == "stop")
 
 
 def test_the_host_gives_driven_training_the_robots_body_and_odometry() -> None:
