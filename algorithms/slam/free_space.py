@@ -134,7 +134,7 @@ class FreeSpaceParams:
     # other: chosen so. Low obstacles, with floor visible above them, are not helped. It needs the llr of the whole
     # image: cheap with the histogram (a lookup), some 15 ms a frame with three Gaussians. In the closed loop (with
     # the histogram driven over and the back end's closure checks; the README's findings) nav/goal_pairs met every
-    # criterion on seeds 0 and 1, and the explorations, driving twice as far, collided more: off.
+    # criterion on seeds 0 - 3, and the explorations, driving twice as far, collided more: off.
     standing_llr: float = 0.0
     # Occlusion: the floor camera sees nothing of the floor behind an obstacle. A pixel above an obstacle's lowest
     # pixel in the same image column shows the obstacle (or what stands behind it), and the homography would put it
