@@ -103,6 +103,14 @@ class DwaParams:
     # the robot met desk legs and chair bases still moving; a stop brakes at the limit, and on a map with many false
     # obstacles stops at each of them (measured, in the same findings).
     brake_to_stop: bool = False
+    # Which points a body already within the margin may keep its clearance to (ours; off by default): False, every
+    # point once the nearest is within the margin (the gap is the nearest point's clearance, see footprint.py's
+    # contact_gap_m); True, only the points already within it, each its own clearance (Footprint.within_each). With
+    # False one point under the body (map noise: 7 - 16 % of the ticks within 1 m of an obstacle in three of four
+    # traced explorations) lets the body close in on every other point down to that point's negative clearance: the
+    # robot drove into a desk leg DWA had among its points, 0.16 m "inside" a false one (nav/explore seed 5, traced
+    # 2026-12-25 in the README's findings).
+    per_point_margin: bool = False
 
     def __post_init__(self) -> None:
         positive = (self.max_v_m_s, self.max_omega_rad_s, self.max_accel_m_s2, self.max_yaw_accel_rad_s2,
@@ -199,10 +207,14 @@ class DynamicWindow:
         theta = pose.theta_rad + w[arc] * t
         room_m = fp.circumscribed_m + p.margin_m
         axle_m = tree.query(xy, distance_upper_bound=room_m)[0] if tree is not None else np.full(len(t), np.inf)
-        start_m = float(fp.clearance_m(np.array([[pose.x_m, pose.y_m]]), np.array([pose.theta_rad]), tree,
-                                       p.margin_m)[0])
         # Contact: the body comes within the margin (or, when it is already within it, gets closer still).
-        contact = fp.within(xy, theta, tree, contact_gap_m(p.margin_m, start_m), axle_m)
+        if p.per_point_margin:
+            contact = fp.within_each(xy, theta, obstacles, np.array([pose.x_m, pose.y_m, pose.theta_rad]), p.margin_m,
+                                     tree, axle_m)
+        else:
+            start_m = float(fp.clearance_m(np.array([[pose.x_m, pose.y_m]]), np.array([pose.theta_rad]), tree,
+                                           p.margin_m)[0])
+            contact = fp.within(xy, theta, tree, contact_gap_m(p.margin_m, start_m), axle_m)
         rejected = np.zeros(len(v), bool)
         rejected[arc[contact]] = True
 

@@ -108,6 +108,45 @@ class Footprint:
             contact[maybe] = self.clearance_m(xy_m[maybe], theta_rad[maybe], tree, max(gap_m, 0.0) + 1e-9) < gap_m
         return contact
 
+    def within_each(self, xy_m: npt.NDArray[np.float64], theta_rad: npt.NDArray[np.float64],
+                    points_xy_m: npt.NDArray[np.float64], start: npt.NDArray[np.float64], gap_m: float,
+                    tree: cKDTree | None = None, axle_m: npt.NDArray[np.float64] | None = None
+                    ) -> npt.NDArray[np.bool_]:
+        """(P,) whether the body at each pose comes nearer than gap_m to an obstacle point, where a point the body
+        at `start` (x, y, theta) is already nearer than gap_m to may keep that clearance (less SLIDE_TOLERANCE_M) but
+        not close in: `within` with contact_gap_m taken point by point instead of from the nearest point. A point
+        under the body (map noise) then leaves the gap to every other point as it is.
+
+        Args:
+          xy_m: (P, 2) axle positions, map frame. theta_rad: (P,) headings.
+          points_xy_m: (M, 2) obstacle points, map frame.
+          start: (3,) the pose the motions start from.
+          tree, axle_m: a KD-tree of all the points and the poses' axle distances to them (as for `within`), when
+            the caller has them: used where no point is within gap_m at the start.
+        """
+        if not len(points_xy_m) or not len(xy_m):
+            return np.zeros(len(xy_m), bool)
+        start_xy = np.asarray(start[:2], np.float64)[None]
+        near_axle = np.hypot(*(points_xy_m - start_xy).T) < self.circumscribed_m + max(gap_m, 0.0)
+        start_m = np.full(len(points_xy_m), np.inf)
+        if near_axle.any():
+            start_m[near_axle] = _signed_m(self, points_xy_m[near_axle] - start_xy, float(start[2]))
+        inside = start_m < gap_m
+        if not inside.any():
+            return self.within(xy_m, theta_rad, tree if tree is not None else cKDTree(points_xy_m), gap_m,
+                               axle_m if tree is not None else None)
+        outer = points_xy_m[~inside]
+        contact = self.within(xy_m, theta_rad, cKDTree(outer) if len(outer) else None, gap_m)
+        # Only poses whose axle comes within reach of such a point can meet it: those are measured exactly.
+        pts, allowed = points_xy_m[inside], start_m[inside] - SLIDE_TOLERANCE_M
+        reach = cKDTree(pts).query(xy_m, distance_upper_bound=self.circumscribed_m + max(gap_m, 0.0))[0]
+        check = np.flatnonzero(~contact & np.isfinite(reach))
+        for chunk in np.array_split(check, max(1, len(check) * len(pts) // 200_000)):
+            d = pts[None] - xy_m[chunk, None, :]  # (C, N, 2)
+            signed = _signed_m(self, d.reshape(-1, 2), np.repeat(theta_rad[chunk], len(pts))).reshape(d.shape[:2])
+            contact[chunk] = (signed < allowed[None]).any(axis=1)
+        return contact
+
     def clearance_m(self, xy_m: npt.NDArray[np.float64], theta_rad: npt.NDArray[np.float64], tree: cKDTree | None,
                     cap_m: float) -> npt.NDArray[np.float64]:
         """(P,) the signed distance from the body at each pose to the nearest obstacle point, capped at cap_m.
@@ -131,15 +170,19 @@ class Footprint:
             return out
         index = np.fromiter(itertools.chain.from_iterable(lists), np.intp, total)
         owner = np.repeat(np.arange(len(xy_m)), counts)
-        d = tree.data[index] - xy_m[owner]
-        c, s = np.cos(theta_rad[owner]), np.sin(theta_rad[owner])
-        # Into the body frame, about the rectangle's centre.
-        half_length = 0.5 * (self.front_m + self.rear_m)
-        bx = c * d[:, 0] + s * d[:, 1] - 0.5 * (self.front_m - self.rear_m)
-        by = -s * d[:, 0] + c * d[:, 1]
-        qx, qy = np.abs(bx) - half_length, np.abs(by) - self.half_width_m
-        signed = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0)) + np.minimum(np.maximum(qx, qy), 0.0)
+        signed = _signed_m(self, tree.data[index] - xy_m[owner], theta_rad[owner])
         has = counts > 0
         starts = np.concatenate([[0], np.cumsum(counts)[:-1]])[has]
         out[has] = np.minimum(out[has], np.minimum.reduceat(signed, starts))
         return out
+
+
+def _signed_m(body: Footprint, d_m: npt.NDArray[np.float64], theta_rad: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """(K,) signed distances from the body (axle at the origin, heading theta_rad, one or one per row) to the (K, 2)
+    points d_m (relative to the axle): positive outside, negative inside (as `Footprint.clearance_m`)."""
+    c, s = np.cos(theta_rad), np.sin(theta_rad)
+    half_length = 0.5 * (body.front_m + body.rear_m)
+    bx = c * d_m[:, 0] + s * d_m[:, 1] - 0.5 * (body.front_m - body.rear_m)
+    by = -s * d_m[:, 0] + c * d_m[:, 1]
+    qx, qy = np.abs(bx) - half_length, np.abs(by) - body.half_width_m
+    return np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0)) + np.minimum(np.maximum(qx, qy), 0.0)

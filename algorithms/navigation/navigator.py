@@ -9,9 +9,10 @@ boundaries. numpy only, no ground truth.
 - no goal: take the next one (none: "done", braking; `max_goals` reached, or the explorer found no reachable goal
   this tick, when it tries again at the next);
 - the goal's time limit passed, or planning failed (goal outside the map, in an obstacle, unreachable; the robot
-  enclosed): give it up, "blocked", braking; the next goal is taken `retry_after_s` later ("waiting" until then,
-  braking): with every goal of a list blocked on the map, the robot would otherwise give one up at every tick; a
-  listed goal the robot already stands at is passed over for the next one (it was "reached" once already);
+  enclosed): give it up, "blocked", braking (a stop with `stop_without_goal`); the next goal is taken
+  `retry_after_s` later ("waiting" until then, the same): with every goal of a list blocked on the map, the robot
+  would otherwise give one up at every tick; a listed goal the robot already stands at is passed over for the next
+  one (it was "reached" once already);
 - the map changed since the plan: replan ("planning") when it is another grid or more than
   `replan_changed_fraction` of its cells changed label, or when the rest of the path now crosses cells the robot
   may not enter;
@@ -106,6 +107,12 @@ class NavigatorParams:
     # After a goal is given up, the next is taken this much later (the map may have grown): about the time between
     # keyframes at DWA's cruising speed; chosen.
     retry_after_s: float = 1.0
+    # Without a goal ("blocked", "waiting", "done"; ours, off by default) command a stop, which the drive slews at its
+    # acceleration limits (sim/drive.py), instead of DWA's brake: that brake follows the lagging measured speed and
+    # slows the robot at about half the limit (DwaParams.brake_to_stop), and no arc is checked while there is no
+    # goal. A goal given up at 0.40 m/s rolled the robot 0.6 m on into a chair base in the 1 s wait, and once into a
+    # desk leg (nav/explore seeds 1 and 3, traced 2026-12-25 in the README's findings).
+    stop_without_goal: bool = False
 
     def __post_init__(self) -> None:
         if not (self.lookahead_m > 0 and self.goal_time_limit_s > 0 and 0 <= self.replan_changed_fraction
@@ -210,14 +217,15 @@ class Navigator:
         """
         check_labels(labels, geometry)
         brake = self.dwa.brake(velocity)
+        idle = WheelCommand(0.0, 0.0) if self.params.stop_without_goal else brake
         if self._goal is None:
             if self.params.max_goals is not None and self._goals_done >= self.params.max_goals:
-                return NavStep(brake, None, None, "done", None)
+                return NavStep(idle, None, None, "done", None)
             if stamp_s < self._retry_at_s:
-                return NavStep(brake, None, None, "waiting", None)
+                return NavStep(idle, None, None, "waiting", None)
             self._goal = self._take_goal(pose, labels, geometry, visited_xy, stamp_s)
             if self._goal is None:
-                return NavStep(brake, None, None, "done", None)
+                return NavStep(idle, None, None, "done", None)
             self._goal_since_s = stamp_s
             self._path = None
         goal = self._goal
@@ -225,7 +233,7 @@ class Navigator:
         here = np.array([pose.x_m, pose.y_m])
 
         if stamp_s - self._goal_since_s > self.params.goal_time_limit_s:
-            return self._give_up(brake, f"not reached within {self.params.goal_time_limit_s:.0f} s", stamp_s)
+            return self._give_up(idle, f"not reached within {self.params.goal_time_limit_s:.0f} s", stamp_s)
         if np.linalg.norm(goal_xy - here) < self.dwa.params.goal_tolerance_m:
             path = self._path
             self._finish_goal()
@@ -246,7 +254,7 @@ class Navigator:
             if self._pushing():
                 self._blocked_xy = np.vstack([self._blocked_xy, spot])
             if self._stalls >= self.params.max_stalls:
-                return self._give_up(brake, f"stalled {self._stalls} times on the way", stamp_s)
+                return self._give_up(idle, f"stalled {self._stalls} times on the way", stamp_s)
             self._backoff_until_s = stamp_s + self.params.backoff_s
             self._path, self._driving, self._last_v_m_s = None, [], 0.0
         if stamp_s < self._backoff_until_s:
@@ -264,7 +272,7 @@ class Navigator:
                                  self.planner.params.inflation_m, self.params.stall_cost)
                 path = self.planner.plan_on(trav, here, goal_xy, labels, geometry)
             except PlanningError as err:
-                return self._give_up(brake, str(err), stamp_s)
+                return self._give_up(idle, str(err), stamp_s)
             self._path, self._progress_m, planned = path, 0.0, True
             self._plan_labels, self._plan_geometry = labels.copy(), geometry
 
@@ -282,10 +290,13 @@ class Navigator:
         dwa, gap_m = self.dwa.params, self.params.backoff_gap_m
         if not len(obstacle_xy):
             return True
-        tree = cKDTree(obstacle_xy)
         s_m = np.linspace(0.0, dwa.path_step_m, 3)
         xy = np.array([pose.x_m, pose.y_m]) - s_m[:, None] * np.array([np.cos(pose.theta_rad), np.sin(pose.theta_rad)])
         theta = np.full(len(s_m), pose.theta_rad)
+        if dwa.per_point_margin:
+            start = np.array([pose.x_m, pose.y_m, pose.theta_rad])
+            return not dwa.footprint.within_each(xy[1:], theta[1:], obstacle_xy, start, gap_m).any()
+        tree = cKDTree(obstacle_xy)
         start_m = float(dwa.footprint.clearance_m(xy[:1], theta[:1], tree, gap_m)[0])
         return not dwa.footprint.within(xy[1:], theta[1:], tree, contact_gap_m(gap_m, start_m)).any()
 
@@ -338,11 +349,11 @@ class Navigator:
         ahead = _rest_of(path, self._progress_m + self.planner.params.inflation_m)
         return any(not np.isfinite(trav.segment_max_cost(a, b)) for a, b in zip(ahead[:-1], ahead[1:]))
 
-    def _give_up(self, brake: WheelCommand, reason: str, stamp_s: float) -> NavStep:
+    def _give_up(self, command: WheelCommand, reason: str, stamp_s: float) -> NavStep:
         goal = self._goal
         self._finish_goal()
         self._retry_at_s = stamp_s + self.params.retry_after_s
-        return NavStep(brake, goal, None, "blocked", None, None, reason)
+        return NavStep(command, goal, None, "blocked", None, None, reason)
 
     def _finish_goal(self) -> None:
         self._driving = []

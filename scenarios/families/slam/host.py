@@ -73,7 +73,7 @@ def nav_node(ctx: RunContext) -> NavNode:
     dwa = DwaParams(max_omega_rad_s=robot.max_yaw_rate_rad_s, max_accel_m_s2=robot.max_accel_m_s2,
                     max_yaw_accel_rad_s2=robot.max_yaw_accel_rad_s2, goal_tolerance_m=nav.goal_tolerance_m,
                     footprint=Footprint.of_body(robot.body_length_m, robot.body_width_m, robot.body_centre_x_m),
-                    brake_to_stop=nav.brake == "stop")
+                    brake_to_stop=nav.brake == "stop", per_point_margin=nav.per_point_margin)
     explorer_params = ExplorerParams()
     planner_params = explorer_params.planner
     if nav.plan_near_goal:  # a cell planned to instead must lie within the navigator's own tolerance of the goal
@@ -83,7 +83,8 @@ def nav_node(ctx: RunContext) -> NavNode:
         goals = Explorer(explorer_params, np.random.default_rng([ctx.seed, EXPLORER_STREAM]))
     else:
         goals = [tuple(g) for g in nav.goals_xy_m]
-    navigator = Navigator(NavigatorParams(goal_time_limit_s=nav.goal_timeout_s), planner, DynamicWindow(dwa), goals)
+    navigator_params = NavigatorParams(goal_time_limit_s=nav.goal_timeout_s, stop_without_goal=nav.stop_without_goal)
+    navigator = Navigator(navigator_params, planner, DynamicWindow(dwa), goals)
     prior = None
     if nav.prior_map is not None:
         from rigbench.scenarios.families.slam.map_io import load_prior_map

@@ -51,6 +51,12 @@ class NavSpec(_Strict):
     brake: Literal["measured", "stop"] = Field("measured", description="DWA's brake: the measured speed less one "
                                                "period's deceleration, or a stop that the drive slews at its "
                                                "acceleration limits (DwaParams.brake_to_stop; ours)")
+    stop_without_goal: bool = Field(False, description="with no goal (one given up, the wait before the next, done) "
+                                    "command a stop, which the drive slews at its acceleration limits, instead of "
+                                    "DWA's brake (NavigatorParams.stop_without_goal; ours)")
+    per_point_margin: bool = Field(False, description="a body already within DWA's margin of some obstacle points "
+                                   "may keep its clearance to those points only, each its own, and keeps the margin "
+                                   "to all others (DwaParams.per_point_margin; ours)")
 
 
 class SlamSpec(_Strict):

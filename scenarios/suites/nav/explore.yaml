@@ -28,7 +28,20 @@ slam:
   variants:
     front_back: [front, back]
   primary: front_back
+  # Ours, not the paper's (the README's findings, 2026-12-25): the floor model a colour histogram trained on the floor
+  # the body has since driven over, with the standing runs; closures checked before they enter the graph; a stop
+  # while no goal is pursued. On six 300 s explorations (nav_sweep) this collided 8 times (45.9 s in contact, 39
+  # stalls) against 11 (176.5 s, 45) for the paper's method, and nav/goal_pairs met its criteria on seeds 0 - 3,
+  # which the paper's method failed. The paper's method is this file without these settings.
+  method:
+    verify_closures: true
+    loop_gate_chi2: 16.27
+  free_space:
+    floor_model: histogram
+    train_on: driven
+    standing_llr: 6.0
   nav:
+    stop_without_goal: true
     mode: explore
 scorer: nav
 # Written before the first run, from the paper: 20 minutes without a collision; "a consistent map of the whole

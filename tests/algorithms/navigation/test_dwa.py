@@ -162,6 +162,22 @@ def test_no_admissible_arc_means_full_braking() -> None:
     assert stop.chosen == -1 and (stop.command.v_m_s, stop.command.omega_rad_s) == (0.0, 0.0)
 
 
+def test_with_per_point_margin_a_point_under_the_body_does_not_open_the_way_to_a_leg() -> None:
+    """A false obstacle point under the body (9 cm inside its left side) and a desk leg 0.55 m ahead of the front,
+    which the straight arcs at about 0.3 m/s reach within the 2 s horizon, a few cm deep: with the gap taken from the
+    nearest point (the default) they are kept, since none takes the leg deeper into the body than the point under it
+    already is; with per_point_margin (off by default) the margin holds for the leg, and they are rejected."""
+    fp = Footprint()
+    leg = np.array([[fp.front_m + 0.55, y] for y in np.linspace(-0.025, 0.025, 6)])
+    points = np.vstack([[[0.0, 0.1]], leg])
+    kw = dict(final=False)
+    for per_point, rejected in ((False, False), (True, True)):  # (per_point_margin, straight arcs rejected)
+        result = DynamicWindow(DwaParams(per_point_margin=per_point)).plan(Pose2D(0, 0, 0), (0.3, 0.0),
+                                                                           np.array([3.0, 0.0]), points, **kw)
+        straight = (result.velocities[:, 1] == 0) & (result.velocities[:, 0] > 0.2)
+        assert straight.any() and np.all(~result.admissible[straight]) == rejected
+
+
 def test_commands_respect_the_speed_and_acceleration_limits() -> None:
     rng = np.random.default_rng(0)
     dwa = DynamicWindow()

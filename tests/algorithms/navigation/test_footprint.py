@@ -74,3 +74,33 @@ def test_the_rear_corner_reaches_what_a_disc_about_the_axle_misses() -> None:
     tree = cKDTree(leg[None])
     assert np.linalg.norm(leg) > 0.26 + 0.05
     assert fp.clearance_m(np.zeros((1, 2)), np.zeros(1), tree, 0.1)[0] < 0  # the body covers it
+
+
+def test_within_each_keeps_the_margin_to_every_point_but_those_already_within_it() -> None:
+    """A point under the body at the start (map noise) and a leg 5 cm ahead of the front: `within` with the nearest
+    point's clearance as the gap (contact_gap_m) lets the body drive into the leg; within_each stops it at the margin
+    for the leg, while letting the body keep its clearance to the point under it (a slide, not a closing in). It
+    agrees with the exact clearance, point by point, on random poses."""
+    fp = Footprint()
+    start = np.array([0.0, 0.0, 0.0])
+    under, leg = np.array([0.0, 0.1]), np.array([fp.front_m + 0.15, 0.0])
+    points = np.array([under, leg])
+    ahead = np.array([[0.02, 0.0], [0.06, 0.0], [0.12, 0.0]])  # the axle 2, 6 and 12 cm on
+    theta = np.zeros(3)
+    start_m = float(fp.clearance_m(start[None, :2], start[2:], cKDTree(points), 0.1)[0])
+    assert start_m < 0
+    old = fp.within(ahead, theta, cKDTree(points), min(0.1, start_m - 1e-3))
+    assert not old.any()  # the leg 3 cm from the front is no contact for the old rule
+    np.testing.assert_array_equal(fp.within_each(ahead, theta, points, start, 0.1), [False, True, True])
+    # sliding along: the point under the body keeps its clearance; moving so that it goes deeper is contact
+    assert not fp.within_each(np.array([[0.05, 0.0]]), np.zeros(1), points[:1], start, 0.1).any()
+    assert fp.within_each(np.array([[0.0, 0.05]]), np.zeros(1), points[:1], start, 0.1).all()
+    # against the exact clearance point by point
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(-0.6, 0.6, size=(30, 2))
+    poses = rng.uniform([-0.2, -0.2, -np.pi], [0.2, 0.2, np.pi], size=(120, 3))
+    start_each = np.array([fp.clearance_m(start[None, :2], start[2:], cKDTree(p[None]), 1.0)[0] for p in pts])
+    allowed = np.where(start_each < 0.1, start_each - 1e-3, 0.1)
+    exact = np.array([[fp.clearance_m(q[None, :2], q[2:], cKDTree(p[None]), 1.0)[0] for p in pts] for q in poses])
+    np.testing.assert_array_equal(fp.within_each(poses[:, :2], poses[:, 2], pts, start, 0.1),
+                                  (exact < allowed[None]).any(axis=1))

@@ -110,6 +110,25 @@ def test_an_unreachable_goal_is_given_up_and_the_next_one_taken() -> None:
     assert after.state == "planning" and (after.goal.x_m, after.goal.y_m) == B
 
 
+def test_with_stop_without_goal_a_goal_given_up_at_speed_is_a_stop() -> None:
+    """stop_without_goal (off by default): a goal given up while the robot moves, and the wait after it, command a
+    stop (the drive slews it at its acceleration limits), not DWA's brake to the measured speed less one period's
+    deceleration, which leaves the robot rolling on a lagging speed with no arc checked."""
+    labels = two_rooms()
+    labels[10:70, 140:190] = OBSTACLE
+    labels[15:65, 145:185] = FREE  # the enclosed box of the test above
+    boundary = boundary_xy(labels)
+    for stop in (False, True):
+        nav = Navigator(NavigatorParams(stop_without_goal=stop), GridPlanner(), DynamicWindow(), [(3.3, 0.8), B])
+        given_up = nav.command(0.0, Pose2D(*A, 0.0), (0.4, 0.1), labels, GEOMETRY, boundary)
+        waiting = nav.command(DT, Pose2D(*A, 0.0), (0.39, 0.1), labels, GEOMETRY, boundary)
+        assert (given_up.state, waiting.state) == ("blocked", "waiting")
+        for step, v in ((given_up, 0.4), (waiting, 0.39)):
+            expected = (0.0, 0.0) if stop else (v - DwaParams().max_accel_m_s2 * DT,
+                                                 0.1 - DwaParams().max_yaw_accel_rad_s2 * DT)
+            assert (step.command.v_m_s, step.command.omega_rad_s) == pytest.approx(expected)
+
+
 def test_a_goal_not_reached_in_time_is_given_up() -> None:
     # The global map shows the doorway open, but the local map sees it blocked: DWA cannot get through.
     labels = two_rooms()

@@ -83,6 +83,18 @@ def test_the_brake_setting_reaches_dwa(brake: str) -> None:
     assert nav_node(SimpleNamespace(spec=spec, seed=0)).navigator.dwa.params.brake_to_stop == (brake == "stop")
 
 
+@pytest.mark.parametrize("on", [False, True])
+def test_the_stop_and_margin_settings_reach_the_navigator_and_dwa(on: bool) -> None:
+    from types import SimpleNamespace
+
+    from rigbench.scenarios.families.slam.host import nav_node
+
+    flag = str(on).lower()
+    spec = load("nav/goal_pairs", [f"slam.nav.stop_without_goal={flag}", f"slam.nav.per_point_margin={flag}"])
+    navigator = nav_node(SimpleNamespace(spec=spec, seed=0)).navigator
+    assert navigator.params.stop_without_goal == on and navigator.dwa.params.per_point_margin == on
+
+
 def test_the_host_gives_driven_training_the_robots_body_and_odometry() -> None:
     """slam.free_space.train_on=driven runs from a scenario file alone: the host fills the body from the robot (the
     classifier refuses to run without it, and without odometry)."""
