@@ -165,7 +165,8 @@ class DynamicWindow:
         self._s_m = np.linspace(0.0, self._length_m, int(np.ceil(self._length_m / params.path_step_m)) + 1)
 
     def plan(self, pose: Pose2D, velocity: tuple[float, float], target_xy_m: npt.ArrayLike,
-             obstacle_xy_m: npt.ArrayLike, *, final: bool) -> DwaResult:
+             obstacle_xy_m: npt.ArrayLike, *, final: bool,
+             brake_velocity: tuple[float, float] | None = None) -> DwaResult:
         """The next wheel command towards a target.
 
         Args:
@@ -175,6 +176,7 @@ class DynamicWindow:
           obstacle_xy_m: (M, 2) obstacle-boundary points of the local map, map frame, metres (M may be 0).
           final: the target is the goal itself: the window keeps only speeds that can still stop there, and within
             goal_tolerance_m the command is full braking.
+          brake_velocity: the velocity full braking starts from (default: `velocity`), e.g. the last command.
         Raises:
           SlamInputError: obstacle points or the target of the wrong shape, or not finite.
         """
@@ -247,7 +249,8 @@ class DynamicWindow:
 
         velocities = np.column_stack([v, w])
         if (final and distance_m < p.goal_tolerance_m) or np.all(rejected):
-            return DwaResult(self.brake(velocity), arcs, velocities, scores, -1)
+            return DwaResult(self.brake(velocity if brake_velocity is None else brake_velocity), arcs, velocities,
+                             scores, -1)
         k = int(np.argmax(scores))
         return DwaResult(WheelCommand(float(v[k]), float(w[k])), arcs, velocities, scores, k)
 

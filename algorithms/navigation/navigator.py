@@ -113,11 +113,24 @@ class NavigatorParams:
     # goal. A goal given up at 0.40 m/s rolled the robot 0.6 m on into a chair base in the 1 s wait, and once into a
     # desk leg (nav/explore seeds 1 and 3, traced 2026-12-25 in the README's findings).
     stop_without_goal: bool = False
+    # The velocity DWA builds its window and its brake on (ours; "measured" by default): the measured one (the
+    # odometry's mean over the node's window, lagging the wheels), or the navigator's own last command, the drive's
+    # set-point, which the drive reaches within a period whenever the command lies within one period's acceleration
+    # of it (sim/drive.py slews at the limits, as the Pioneer's firmware does). On the measured speed the window's
+    # slowest arc and the brake decelerate at about half the limit (DwaParams.brake_to_stop), and 4 of 5 contacts
+    # traced on nav_sweep came while DWA braked (the README's navigation findings).
+    dwa_velocity: Literal["measured", "commanded"] = "measured"
+    # Only the brake from the last command (ours; off by default): the window stays on the measured velocity, which
+    # holds a robot pushing against an obstacle at creeping speeds, while braking follows the drive's set-point down
+    # at the full deceleration.
+    brake_from_command: bool = False
 
     def __post_init__(self) -> None:
         if not (self.lookahead_m > 0 and self.goal_time_limit_s > 0 and 0 <= self.replan_changed_fraction
                 < 1):
             raise ValueError(f"navigator parameters out of range: {self}")
+        if self.dwa_velocity not in ("measured", "commanded"):
+            raise ValueError(f"dwa_velocity must be 'measured' or 'commanded', got {self.dwa_velocity!r}")
         if self.max_goals is not None and self.max_goals < 1:
             raise ValueError(f"max_goals must be None or >= 1, got {self.max_goals}")
         if (self.max_stalls < 1 or not self.backoff_v_m_s < 0 or self.retry_after_s < 0 or self.backoff_gap_m < 0
@@ -185,6 +198,7 @@ class Navigator:
         # (stamp, pose, the forward speed commanded at the tick before) while driving, the last stall_time_s
         self._driving: list[tuple[float, Pose2D, float]] = []
         self._last_v_m_s = 0.0
+        self._last_command = WheelCommand(0.0, 0.0)  # what the last tick commanded (dwa_velocity "commanded")
         self._backoff_until_s = -np.inf
         self._stalls = 0  # stalls since the current goal was taken
         self._retry_at_s = -np.inf  # no goal is taken before this (after one was given up)
@@ -195,6 +209,11 @@ class Navigator:
     def blocked_xy(self) -> npt.NDArray[np.float64]:
         """(K, 2) the points the robot stalled against while pushing, map frame (DWA's obstacles)."""
         return self._blocked_xy.copy()
+
+    @property
+    def stalls(self) -> int:
+        """Stalls since the last reset, over all goals (one avoided point each)."""
+        return len(self._avoid_xy)
 
     @property
     def avoided_xy(self) -> npt.NDArray[np.float64]:
@@ -208,15 +227,25 @@ class Navigator:
         Args:
           stamp_s: the host's time, seconds.
           pose: the robot's SLAM pose in the map frame.
-          velocity: the robot's current (v m/s, omega rad/s).
+          velocity: the robot's current (v m/s, omega rad/s) (unused with dwa_velocity "commanded").
           labels, geometry: the global label grid (FREE, OBSTACLE, UNKNOWN) in the map frame.
           obstacle_xy: (M, 2) obstacle-boundary points of the local map, map frame (DWA's obstacles).
           visited_xy: (N, 2) keyframe positions, oldest first, for the explorer's revisits.
         Raises:
           SlamInputError: labels, obstacle points or keyframe positions of the wrong shape.
         """
+        if self.params.dwa_velocity == "commanded":
+            velocity = (self._last_command.v_m_s, self._last_command.omega_rad_s)
+        step = self._decide(stamp_s, pose, velocity, labels, geometry, obstacle_xy, visited_xy)
+        self._last_command = step.command
+        return step
+
+    def _decide(self, stamp_s: float, pose: Pose2D, velocity: tuple[float, float], labels: npt.NDArray[np.int8],
+                geometry: GridGeometry, obstacle_xy: npt.ArrayLike, visited_xy: npt.ArrayLike) -> NavStep:
         check_labels(labels, geometry)
-        brake = self.dwa.brake(velocity)
+        last = (self._last_command.v_m_s, self._last_command.omega_rad_s)
+        brake_velocity = last if self.params.brake_from_command else velocity
+        brake = self.dwa.brake(brake_velocity)
         idle = WheelCommand(0.0, 0.0) if self.params.stop_without_goal else brake
         if self._goal is None:
             if self.params.max_goals is not None and self._goals_done >= self.params.max_goals:
@@ -279,7 +308,8 @@ class Navigator:
         self._progress_m = _project(path, here, self._progress_m, self.params.lookahead_m)
         target_m = self._progress_m + self.params.lookahead_m
         waypoint = _point_at(path, target_m)
-        result = self.dwa.plan(pose, velocity, waypoint, obstacle_xy, final=target_m >= path.length_m)
+        result = self.dwa.plan(pose, velocity, waypoint, obstacle_xy, final=target_m >= path.length_m,
+                               brake_velocity=brake_velocity)
         self._last_v_m_s = result.command.v_m_s
         return NavStep(result.command, goal, waypoint, "planning" if planned else "driving", result, path)
 

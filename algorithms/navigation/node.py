@@ -18,7 +18,8 @@ Decisions:
 - The maps are refreshed at keyframes only: a keyframe comes every beta of travel or on an appearance change (a
   turn), which is when the floor camera has seen new floor; between keyframes the same boundary serves DWA.
 - The velocity is the odometry's over its last `velocity_window_s`: what the encoders say, not what was commanded
-  (a robot pushing against an obstacle does not move).
+  (a robot pushing against an obstacle does not move). The navigator may build DWA's window on its own last command
+  instead (NavigatorParams.dwa_velocity); the stall check reads the poses either way.
 - A prior map (a map file from an earlier run, algorithms/slam/map_file.py) fills the planner's grid where the
   live map knows nothing yet; what the live map has seen wins, so a moved obstacle is planned around as it is now.
   DWA reads only the live medium map: it avoids what the cameras see, never a remembered obstacle.
@@ -78,10 +79,11 @@ class NavNodeParams:
 @dataclass(frozen=True, slots=True, eq=False)
 class NavReport:
     """What the node did since the last observation: the goal events (reached / blocked steps, in order) and the
-    latest step (for a viewer: DWA's arcs, the path)."""
+    latest step (for a viewer: DWA's arcs, the path); stalls: the navigator's stalls so far in the run."""
 
     events: tuple[NavStep, ...]
     step: NavStep | None
+    stalls: int = 0
 
 
 class NavNode:
@@ -135,7 +137,7 @@ class NavNode:
                 self._planning_map.add(out.primary_keyframe, first, primary.poses[out.primary_keyframe])
             self._refresh_maps(out)
         events, self._events = tuple(self._events), []
-        return NavReport(events, self._step)
+        return NavReport(events, self._step, self.navigator.stalls)
 
     def _with_shadow(self, local_map: LocalMap) -> LocalMap:
         """The local map with its shadow as obstacle evidence of full (clipped) weight."""

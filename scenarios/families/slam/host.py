@@ -83,7 +83,8 @@ def nav_node(ctx: RunContext) -> NavNode:
         goals = Explorer(explorer_params, np.random.default_rng([ctx.seed, EXPLORER_STREAM]))
     else:
         goals = [tuple(g) for g in nav.goals_xy_m]
-    navigator_params = NavigatorParams(goal_time_limit_s=nav.goal_timeout_s, stop_without_goal=nav.stop_without_goal)
+    navigator_params = NavigatorParams(goal_time_limit_s=nav.goal_timeout_s, stop_without_goal=nav.stop_without_goal,
+                                       dwa_velocity=nav.dwa_velocity, brake_from_command=nav.brake == "commanded")
     navigator = Navigator(navigator_params, planner, DynamicWindow(dwa), goals)
     prior = None
     if nav.prior_map is not None:

@@ -95,6 +95,7 @@ SLAM_METRICS: tuple[MetricDef, ...] = (
 NAV_METRICS: tuple[MetricDef, ...] = (
     MetricDef("goals_reached", "lower", "1", "goals the navigator reached within tolerance (its own estimate)"),
     MetricDef("goals_given_up", "higher", "1", "goals the navigator gave up (blocked or timed out)"),
+    MetricDef("stalls", "higher", "1", "times the navigator stalled (under 5 cm in 8 s of driving) and backed off"),
     MetricDef("goal_error_m", "higher", "m", "mean true distance from a goal when the navigator said reached"),
     MetricDef("explored_fraction", "lower", "1", "fraction of the room's truly free floor the primary map knows"),
     MetricDef("explored_area_m2_60s", "lower", "m2", "explored area after 60 s (the area-over-time curve)"),

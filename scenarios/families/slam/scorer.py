@@ -138,6 +138,7 @@ class SlamScorer:
         self._goal_errors: list[float] = []
         self._goals_reached = 0
         self._goals_given_up = 0
+        self._stalls = 0
         self.grid = true_grid(ctx)  # the scene is static: rasterised once
         self._colours = self._colour_samples(ctx, classes) if spec.sensors.segmentation else {}
 
@@ -198,6 +199,7 @@ class SlamScorer:
             self._explored_60 = self._map_scores(node, self.slam.floor_cameras[0]).explored_area_m2
         if output.nav is not None:
             self._goal_events(output.nav, truth)
+            self._stalls = output.nav.stalls
         return series
 
     def _goal_events(self, nav: NavReport, truth: Truth) -> None:
@@ -271,6 +273,7 @@ class SlamScorer:
             metrics["explored_area_m2_60s"] = self._explored_60
             metrics["goals_reached"] = float(self._goals_reached)
             metrics["goals_given_up"] = float(self._goals_given_up)
+            metrics["stalls"] = float(self._stalls)
             metrics["goal_error_m"] = float(np.mean(self._goal_errors)) if self._goal_errors else math.nan
             metrics["time_between_collisions_s"] = self.ctx.spec.duration_s / (self.collisions + 1)
         if out_dir is not None:

@@ -48,12 +48,17 @@ class NavSpec(_Strict):
     plan_near_goal: bool = Field(False, description="a goal the map puts in or near an obstacle, or cuts off, is "
                                  "planned to at the nearest reachable cell within goal_tolerance_m less half a "
                                  "planning cell (PlannerParams.goal_tolerance_m; ours)")
-    brake: Literal["measured", "stop"] = Field("measured", description="DWA's brake: the measured speed less one "
-                                               "period's deceleration, or a stop that the drive slews at its "
-                                               "acceleration limits (DwaParams.brake_to_stop; ours)")
+    brake: Literal["measured", "stop", "commanded"] = Field(
+        "measured", description="DWA's brake: the measured speed less one period's deceleration, a stop that the "
+        "drive slews at its acceleration limits (DwaParams.brake_to_stop; ours), or the navigator's last command less "
+        "one period's deceleration (NavigatorParams.brake_from_command; ours)")
     stop_without_goal: bool = Field(False, description="with no goal (one given up, the wait before the next, done) "
                                     "command a stop, which the drive slews at its acceleration limits, instead of "
                                     "DWA's brake (NavigatorParams.stop_without_goal; ours)")
+    dwa_velocity: Literal["measured", "commanded"] = Field("measured", description="the velocity DWA's window and "
+                                                          "brake start from: the odometry's (lagging the wheels) "
+                                                          "or the navigator's last command, the drive's set-point "
+                                                          "(NavigatorParams.dwa_velocity; ours)")
     per_point_margin: bool = Field(False, description="a body already within DWA's margin of some obstacle points "
                                    "may keep its clearance to those points only, each its own, and keeps the margin "
                                    "to all others (DwaParams.per_point_margin; ours)")

@@ -129,6 +129,49 @@ def test_with_stop_without_goal_a_goal_given_up_at_speed_is_a_stop() -> None:
             assert (step.command.v_m_s, step.command.omega_rad_s) == pytest.approx(expected)
 
 
+def test_with_dwa_velocity_commanded_the_window_and_the_brake_start_from_the_last_command() -> None:
+    """dwa_velocity "commanded" (ours, off by default): DWA's window and brake start from the navigator's last
+    command, the drive's set-point, not from the measured speed, which lags the wheels. A measured speed that stays
+    at zero (the odometry's mean over its window, lagging) holds the window at one period's acceleration with
+    "measured"; with "commanded" the robot speeds up by up to a * dt per period, and at the goal brakes from its last
+    command by a full period's deceleration."""
+    a_dt = DwaParams().max_accel_m_s2 * DT
+    labels = two_rooms()
+    goal = (1.6, 0.6)  # straight ahead of A in the same room, 0.4 m from the dividing wall
+    speeds = {}
+    for source in ("measured", "commanded"):
+        nav = Navigator(NavigatorParams(dwa_velocity=source), GridPlanner(), DynamicWindow(), [goal])
+        steps = [nav.command(k * DT, Pose2D(*A, 0.0), (0.0, 0.0), labels, GEOMETRY, boundary_xy(labels))
+                 for k in range(6)]
+        speeds[source] = [s.command.v_m_s for s in steps]
+        if source == "commanded":
+            last = steps[-1].command
+            at_goal = nav.command(6 * DT, Pose2D(goal[0] - 0.05, goal[1], 0.0), (0.0, 0.0), labels, GEOMETRY,
+                                  boundary_xy(labels))
+            assert at_goal.state == "reached"
+            assert at_goal.command.v_m_s == pytest.approx(last.v_m_s - a_dt)
+    assert max(speeds["measured"]) <= a_dt + 1e-12
+    assert speeds["commanded"] == pytest.approx([a_dt * (k + 1) for k in range(6)])
+
+
+def test_with_brake_from_command_the_brake_starts_from_the_last_command_and_the_window_from_the_measure() -> None:
+    """brake_from_command (ours, off by default): the window is built on the measured velocity as before, the brake
+    on the last command: a measured speed above the command (it lags a robot that slows down) brakes from the
+    command."""
+    a_dt = DwaParams().max_accel_m_s2 * DT
+    labels = two_rooms()
+    goal = (1.6, 0.6)
+    for from_command in (False, True):
+        nav = Navigator(NavigatorParams(brake_from_command=from_command), GridPlanner(), DynamicWindow(), [goal])
+        first = nav.command(0.0, Pose2D(*A, 0.0), (0.2, 0.0), labels, GEOMETRY, boundary_xy(labels))
+        assert first.command.v_m_s <= 0.2 + a_dt + 1e-12  # the window about the measured 0.2 m/s
+        at_goal = nav.command(DT, Pose2D(goal[0] - 0.05, goal[1], 0.0), (0.4, 0.0), labels, GEOMETRY,
+                              boundary_xy(labels))
+        assert at_goal.state == "reached"
+        start = first.command.v_m_s if from_command else 0.4
+        assert at_goal.command.v_m_s == pytest.approx(start - a_dt)
+
+
 def test_a_goal_not_reached_in_time_is_given_up() -> None:
     # The global map shows the doorway open, but the local map sees it blocked: DWA cannot get through.
     labels = two_rooms()
@@ -263,6 +306,7 @@ def test_a_robot_held_still_by_the_map_is_no_obstacle_for_dwa_but_the_spot_is_av
         t += DT
     assert len(nav.blocked_xy) == 0  # not pushing against anything: no obstacle for DWA
     assert nav.avoided_xy == pytest.approx(np.array([[A[0] + fp.front_m + NavigatorParams().blocked_margin_m, A[1]]]))
+    assert nav.stalls == 1  # what the nav scorer reports as `stalls`
 
 
 def test_a_listed_goal_the_robot_stands_at_is_passed_over() -> None:

@@ -84,15 +84,17 @@ def test_the_brake_setting_reaches_dwa(brake: str) -> None:
 
 
 @pytest.mark.parametrize("on", [False, True])
-def test_the_stop_and_margin_settings_reach_the_navigator_and_dwa(on: bool) -> None:
+def test_the_stop_margin_and_velocity_settings_reach_the_navigator_and_dwa(on: bool) -> None:
     from types import SimpleNamespace
 
     from rigbench.scenarios.families.slam.host import nav_node
 
-    flag = str(on).lower()
-    spec = load("nav/goal_pairs", [f"slam.nav.stop_without_goal={flag}", f"slam.nav.per_point_margin={flag}"])
+    flag, source = str(on).lower(), "commanded" if on else "measured"
+    spec = load("nav/goal_pairs", [f"slam.nav.stop_without_goal={flag}", f"slam.nav.per_point_margin={flag}",
+                                   f"slam.nav.dwa_velocity={source}"])
     navigator = nav_node(SimpleNamespace(spec=spec, seed=0)).navigator
     assert navigator.params.stop_without_goal == on and navigator.dwa.params.per_point_margin == on
+    assert navigator.params.dwa_velocity == source
 
 
 def test_the_host_gives_driven_training_the_robots_body_and_odometry() -> None:
