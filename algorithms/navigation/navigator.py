@@ -118,11 +118,12 @@ class NavigatorParams:
     # set-point, which the drive reaches within a period whenever the command lies within one period's acceleration
     # of it (sim/drive.py slews at the limits, as the Pioneer's firmware does). On the measured speed the window's
     # slowest arc and the brake decelerate at about half the limit (DwaParams.brake_to_stop), and 4 of 5 contacts
-    # traced on nav_sweep came while DWA braked (the README's navigation findings).
+    # traced on nav_sweep came while DWA braked. On the command, nav_sweep collided 7 times against 8 but was in
+    # contact 172.5 s against 45.9 (measured 2026-12-25, the README's navigation findings): off.
     dwa_velocity: Literal["measured", "commanded"] = "measured"
-    # Only the brake from the last command (ours; off by default): the window stays on the measured velocity, which
-    # holds a robot pushing against an obstacle at creeping speeds, while braking follows the drive's set-point down
-    # at the full deceleration.
+    # Only the brake from the last command (ours; off by default): the window stays on the measured velocity, and
+    # braking follows the drive's set-point down at the full deceleration. nav_sweep: 7 collisions, 51.5 s in contact
+    # (the same findings): off.
     brake_from_command: bool = False
 
     def __post_init__(self) -> None:
