@@ -52,6 +52,7 @@ import numpy.typing as npt
 from sklearn.mixture import GaussianMixture
 
 from rigbench.algorithms.slam.driven_floor import BodyRect, DrivenFloorSamples
+from rigbench.algorithms.slam.flat_marks import FlatMarkParams, FlatMarkTest
 from rigbench.algorithms.slam.floor_calibration import FloorHomography
 from rigbench.algorithms.slam.floor_histogram import HistogramFloorModel, histogram_starting_at, update_histogram
 from rigbench.algorithms.slam.morphology import binary_opening
@@ -197,6 +198,13 @@ class FreeSpaceParams:
     # enough to fill the few hundred bins a floor's colours take (the mixture's 10 updates would leave most of them
     # empty, and an empty bin is obstacle): chosen.
     histogram_decay: float = 0.99
+    # Flat marks by planar parallax (ours; 0, the default: off; algorithms/slam/flat_marks.py): obstacle blobs that
+    # stay put on the floor plane between this frame and one at least this far back by odometry are floor marks, and
+    # their pixels carry no evidence. Needs the odometry pose at every frame (classify's odom). 0.1 m gives a point
+    # 5 cm high 2.6 - 2.9 px of parallax at the near grid's far corners, under the test's 3 px; 0.2 m gives 3.5 - 4.5.
+    # Measured 2026-12-25 (the README's findings): on slam/floor_angles the near map's boundary error went from 48.2
+    # to 30.0 cm (still failing), and nav/goal_pairs gave a goal up on seed 1: off. About 26 ms more per floor frame.
+    flat_mark_baseline_m: float = 0.0
     kmeans_iterations: int = 5  # seeded with the current means, k-means settles in a few (or moves < 0.1 level)
     random_state: int = 0  # scikit-learn's fit of the first model
 
@@ -208,6 +216,8 @@ class FreeSpaceParams:
             raise SlamInputError(f"prior_free must be in (0, 1), got {self.prior_free}")
         if not 0.0 < self.mass_decay < 1.0:
             raise SlamInputError(f"mass_decay must be in (0, 1), got {self.mass_decay}")
+        if not self.flat_mark_baseline_m >= 0.0:
+            raise SlamInputError(f"flat_mark_baseline_m must be at least 0 (0: off), got {self.flat_mark_baseline_m}")
         if not self.standing_llr >= 0.0:
             raise SlamInputError(f"standing_llr must be at least 0 (0: off), got {self.standing_llr}")
         if not self.occlusion_band_m >= 0.0:
@@ -412,6 +422,12 @@ class FreeSpaceClassifier:
             with np.errstate(invalid="ignore", divide="ignore"):  # a row at the horizon spans unbounded floor
                 depth_m = np.where(ahead_up & ahead_down, np.linalg.norm(up - down, axis=1), np.inf)
                 self._mark_rows = np.ceil(params.min_obstacle_m / depth_m) + 2
+        self._flat: FlatMarkTest | None = None
+        if params.flat_mark_baseline_m > 0:
+            self._flat = FlatMarkTest(homography, intrinsics, FlatMarkParams(params.flat_mark_baseline_m))
+            # The pixels the grid does not sample: the view goes on beyond it.
+            self._beyond = np.ones(intrinsics.height_px * intrinsics.width_px, bool)
+            self._beyond[self._pixels] = False
         # For train_on "driven": the store of driven-over colours, and the grid cells (flat) a frame adds to it.
         self._driven: DrivenFloorSamples | None = None
         self._strip_cells = np.zeros(0, np.intp)
@@ -462,6 +478,8 @@ class FreeSpaceClassifier:
 
     def reset(self) -> None:
         self._model = None
+        if self._flat is not None:
+            self._flat.reset()
         if self._driven is not None:
             self._driven = DrivenFloorSamples(self._driven.body)
             self._pending = []
@@ -506,6 +524,30 @@ class FreeSpaceClassifier:
         mask[self._pixels] = llr_pixel[:-1] < 0
         kept = binary_opening(mask.reshape(h, w), k).reshape(-1)
         llr_pixel[:-1][((mask > kept) & self._dense)[self._pixels]] = 0.0
+
+    def _drop_flat_marks(self, llr: npt.NDArray[np.float32], image: npt.NDArray[np.uint8], odom: Pose2D | None) -> None:
+        """Sets to 0 the obstacle cells whose pixels lie in blobs the planar-parallax test finds flat
+        (FreeSpaceParams.flat_mark_baseline_m). It runs on the cells the openings kept, so that tile grout, which
+        they remove, does not join every mark of the view into one blob that reaches the view's edge."""
+        if odom is None:
+            raise SlamInputError("flat_mark_baseline_m needs the odometry pose of every floor frame")
+        flat_llr = llr.reshape(-1)
+        cells = np.flatnonzero((flat_llr < 0) & (self._lookup < len(self._pixels)))
+        h, w = image.shape[:2]
+        obstacle = np.zeros(h * w, bool)
+        obstacle[self._pixels[self._lookup[cells]]] = True
+        # Beyond the grid the view goes on (to the image's top, or the horizon): what stands there joins the blob it
+        # touches, so a wall or a pillar whose foot is in the grid reaches the image's top row and is not tested.
+        # The floor's own thin marks there (grout), which no opening has removed, are removed first (a 5 px
+        # opening), lest they carry every mark to the top row. (Counting only the pixels further ahead than the grid
+        # and above the horizon, not those beside it, gave 30.9 cm on slam/floor_angles' near map against 30.0.)
+        beyond = self._beyond
+        outside = (floor_llr(self._model, image.reshape(-1, 3)[beyond], self._params) < 0)
+        mask = np.zeros(h * w, np.uint8)
+        mask[np.flatnonzero(beyond)[outside]] = 1
+        obstacle |= binary_opening(mask.reshape(h, w), 5).reshape(-1).astype(bool)
+        flat = self._flat.flat_pixels(image, (odom.x_m, odom.y_m, odom.theta_rad), obstacle)
+        flat_llr[cells[flat[self._pixels[self._lookup[cells]]]]] = 0.0
 
     def _drop_mark_runs(self, llr_pixel: npt.NDArray[np.float32]) -> None:
         """Sets to 0 the obstacle pixels of the runs a flat mark min_obstacle_m deep could fill (see
@@ -662,6 +704,8 @@ class FreeSpaceClassifier:
         self._drop_mark_runs(llr_pixel)
         llr = llr_pixel[self._lookup].reshape(self._geometry.shape)
         self._drop_specks(llr)
+        if self._flat is not None:
+            self._drop_flat_marks(llr, image, odom)
         shadow = self._shadow(llr, self._occlude(llr))
         if update and self._driven is not None:
             if odom is None or stamp_s is None:
