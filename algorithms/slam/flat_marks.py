@@ -70,8 +70,7 @@ def camera_on_floor(homography: FloorHomography, intrinsics: CameraIntrinsics) -
     M = np.linalg.solve(intrinsics.K, np.asarray(homography.H_image_floor, float))
     M = M / np.linalg.norm(M[:, 0])
     r1, r2, t = M[:, 0], M[:, 1], M[:, 2]
-    if t[2] < 0:  # the floor's origin lies in front of the camera in every calibration the classifier accepts
-        r1, r2, t = -r1, -r2, -t
+    # The scale's sign is unknown; flipping it flips only the centre's z, hence the height's absolute value.
     R = np.column_stack([r1, r2, np.cross(r1, r2)])
     centre = -R.T @ t
     return centre[:2].copy(), float(abs(centre[2]))
