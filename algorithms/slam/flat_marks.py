@@ -37,9 +37,10 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
+from rigbench.algorithms.homography import apply_homography
 from rigbench.algorithms.slam.floor_calibration import FloorHomography
 from rigbench.algorithms.slam.types import SlamInputError
-from rigbench.algorithms.types import CameraIntrinsics
+from rigbench.algorithms.types import CameraIntrinsics, Pose2D
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,28 +96,26 @@ class FlatMarkTest:
         u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
         xy, ahead = homography.back_project(np.stack([u.ravel(), v.ravel()], axis=1))
         self._pixel_floor_m = np.where(ahead[:, None], xy, np.nan)
-        self._history: deque[tuple[npt.NDArray[np.float64], npt.NDArray[np.float32]]] = deque(
-            maxlen=params.max_history)
+        self._history: deque[tuple[Pose2D, npt.NDArray[np.float32]]] = deque(maxlen=params.max_history)
         self._kernel = np.ones((2 * params.dilate_px + 1, 2 * params.dilate_px + 1), np.uint8)
 
     def reset(self) -> None:
         self._history.clear()
 
-    def flat_pixels(self, image: npt.NDArray[np.uint8], pose_xytheta: tuple[float, float, float],
-                    obstacle: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
+    def flat_pixels(self, image: npt.NDArray[np.uint8], pose: Pose2D, obstacle: npt.NDArray[np.bool_]) -> npt.NDArray[np.bool_]:
         """(H * W,) bool: the obstacle pixels (obstacle, (H * W,) bool) that lie in blobs found flat. A blob in the
         image's top row is never flat: its top silhouette, where parallax shows, may be out of sight (a desk leg;
         a vertical edge's parallax runs along the edge itself). Records the frame (RGB image, odometry pose of the
         base) as a later reference."""
         grey = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY).astype(np.float32)
-        pose = np.asarray(pose_xytheta, float)
         flat = np.zeros(obstacle.shape, bool)
         ref = self._reference(pose)
         self._history.append((pose, grey))
         if ref is None or not obstacle.any():
             return flat
         ref_pose, ref_grey = ref
-        T_ref_cur = _se2_between(ref_pose, pose)
+        plane = np.ix_([0, 1, 3], [0, 1, 3])  # SE(3) with z = 0 -> the 3 x 3 that acts on floor points (x, y, 1)
+        T_ref_cur = np.linalg.solve(ref_pose.as_matrix(), pose.as_matrix())[plane]
         w, h = self._size
         # current pixel -> current floor -> reference floor -> reference pixel; cv2 pixel centres sit at integers
         shift = np.array([[1.0, 0.0, 0.5], [0.0, 1.0, 0.5], [0.0, 0.0, 1.0]])
@@ -139,21 +138,22 @@ class FlatMarkTest:
         idx = label[counted]
         n_counted = np.bincount(idx, minlength=n).astype(float)
         n_bad = np.bincount(idx, weights=inconsistent.reshape(-1)[counted], minlength=n)
-        # The (lower) median parallax per blob: sort the counted pixels by blob, then by parallax.
-        order = np.lexsort((parallax[counted], idx))
-        starts = np.r_[0, np.cumsum(n_counted[:-1])].astype(np.intp)
-        middle = np.minimum(starts + (np.maximum(n_counted, 1).astype(np.intp) - 1) // 2, max(len(order) - 1, 0))
-        median_parallax = np.where(n_counted > 0, parallax[counted][order][middle] if len(order) else 0.0, 0.0)
+        # The (lower) median parallax per blob: the counted pixels sorted by blob, then by parallax; each blob's
+        # middle one. A blob with no counted pixel is never flat (n_counted > 0 below), whatever it reads here.
+        sorted_parallax = parallax[counted][np.lexsort((parallax[counted], idx))]
+        starts = np.cumsum(n_counted) - n_counted
+        middle = (starts + np.maximum(n_counted - 1, 0) // 2).astype(np.intp)
+        median_parallax = sorted_parallax[np.minimum(middle, len(sorted_parallax) - 1)] if len(sorted_parallax) \
+            else np.zeros(n)
         is_flat = ((n_counted > 0) & (median_parallax >= self._params.min_parallax_px)
                    & (n_bad <= self._params.inconsistent_fraction * n_counted))
         is_flat[0] = False
         is_flat[label[:w]] = False  # a blob in the image's top row may stand taller than the view
         return obstacle & is_flat[label]
 
-    def _reference(self, pose: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64],
-                                                                  npt.NDArray[np.float32]] | None:
+    def _reference(self, pose: Pose2D) -> tuple[Pose2D, npt.NDArray[np.float32]] | None:
         for ref_pose, ref_grey in reversed(self._history):
-            if np.hypot(*(pose[:2] - ref_pose[:2])) >= self._params.baseline_m:
+            if np.hypot(pose.x_m - ref_pose.x_m, pose.y_m - ref_pose.y_m) >= self._params.baseline_m:
                 return ref_pose, ref_grey
         return None
 
@@ -170,21 +170,8 @@ class FlatMarkTest:
         p_ref = p @ R.T + t
         seen_ref = c + (p_ref - c) * k  # where the reference camera (foot c in its own frame) sees the point
         warp_ref = apparent @ R.T + t  # where the floor warp puts it: the same floor point, moved
-        uv_a = _project(self._H_image_floor, seen_ref)
-        uv_b = _project(self._H_image_floor, warp_ref)
-        return np.linalg.norm(uv_a - uv_b, axis=1)
+        with np.errstate(invalid="ignore"):  # NaN floor points (at and above the horizon) stay NaN
+            uv_a, front_a = apply_homography(self._H_image_floor, seen_ref)
+            uv_b, front_b = apply_homography(self._H_image_floor, warp_ref)
+        return np.where(front_a & front_b, np.linalg.norm(uv_a - uv_b, axis=1), np.nan)
 
-
-def _se2_between(pose_a: npt.NDArray[np.float64], pose_b: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    """T_a_b as a 3 x 3 matrix acting on homogeneous floor points (x, y, 1)."""
-    def mat(p):
-        c, s = np.cos(p[2]), np.sin(p[2])
-        return np.array([[c, -s, p[0]], [s, c, p[1]], [0.0, 0.0, 1.0]])
-    return np.linalg.solve(mat(pose_a), mat(pose_b))
-
-
-def _project(H: npt.NDArray[np.float64], xy: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-    q = np.c_[xy, np.ones(len(xy))] @ H.T
-    with np.errstate(invalid="ignore", divide="ignore"):
-        uv = q[:, :2] / q[:, 2:3]
-    return np.where(q[:, 2:3] > 0, uv, np.nan)

@@ -546,7 +546,7 @@ class FreeSpaceClassifier:
         mask = np.zeros(h * w, np.uint8)
         mask[np.flatnonzero(beyond)[outside]] = 1
         obstacle |= binary_opening(mask.reshape(h, w), 5).reshape(-1).astype(bool)
-        flat = self._flat.flat_pixels(image, (odom.x_m, odom.y_m, odom.theta_rad), obstacle)
+        flat = self._flat.flat_pixels(image, odom, obstacle)
         flat_llr[cells[flat[self._pixels[self._lookup[cells]]]]] = 0.0
 
     def _drop_mark_runs(self, llr_pixel: npt.NDArray[np.float32]) -> None:

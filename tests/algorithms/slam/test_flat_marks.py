@@ -88,9 +88,10 @@ def test_a_mark_on_the_floor_is_flat() -> None:
     texture = floor_texture([MARK])
     test = _test()
     first, second = (0.0, 0.0, 0.0), (0.12, 0.0, 0.03)
-    assert not test.flat_pixels(view(texture, first), first, dark(view(texture, first))).any()  # no reference yet
+    image = view(texture, first)
+    assert not test.flat_pixels(image, Pose2D(*first), dark(image)).any()  # no reference yet
     image = view(texture, second)
-    flat = test.flat_pixels(image, second, dark(image))
+    flat = test.flat_pixels(image, Pose2D(*second), dark(image))
     assert dark(image).sum() > 100
     assert flat[dark(image)].mean() > 0.95
 
@@ -100,10 +101,10 @@ def test_a_patch_that_does_not_stay_put_on_the_floor_is_not_flat() -> None:
     (baseline 0.12 m, lens 0.19 m high: 0.12 * 0.05 / 0.14)."""
     test = _test()
     first, second = (0.0, 0.0, 0.0), (0.12, 0.0, 0.0)
-    test.flat_pixels(view(floor_texture([MARK]), first), first, np.zeros(WIDTH_PX * HEIGHT_PX, bool))
+    test.flat_pixels(view(floor_texture([MARK]), first), Pose2D(*first), np.zeros(WIDTH_PX * HEIGHT_PX, bool))
     x0, x1, y0, y1 = MARK
     image = view(floor_texture([(x0 + 0.04, x1 + 0.04, y0, y1)]), second)
-    flat = test.flat_pixels(image, second, dark(image))
+    flat = test.flat_pixels(image, Pose2D(*second), dark(image))
     assert dark(image).sum() > 100
     assert not flat[dark(image)].any()
 
@@ -113,7 +114,7 @@ def test_without_enough_baseline_nothing_is_tested() -> None:
     test = _test(baseline_m=0.1)
     for pose in [(0.0, 0.0, 0.0), (0.04, 0.0, 0.0), (0.08, 0.0, 0.0)]:  # never 0.1 m from an earlier frame
         image = view(texture, pose)
-        assert not test.flat_pixels(image, pose, dark(image)).any()
+        assert not test.flat_pixels(image, Pose2D(*pose), dark(image)).any()
 
 
 def test_a_blob_in_the_image_top_row_is_not_tested() -> None:
@@ -122,7 +123,7 @@ def test_a_blob_in_the_image_top_row_is_not_tested() -> None:
     test = _test()
     for pose in [(0.0, 0.0, 0.0), (0.12, 0.0, 0.0)]:
         image = view(texture, pose)
-        flat = test.flat_pixels(image, pose, dark(image))
+        flat = test.flat_pixels(image, Pose2D(*pose), dark(image))
     assert dark(image).reshape(HEIGHT_PX, WIDTH_PX)[0].any()
     assert not flat.any()
 
