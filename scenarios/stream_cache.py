@@ -6,7 +6,7 @@ scorer. The observations do not depend on the method as long as the method comma
 records every command the host issued and a replay whose host commands differently stops with an error, because the
 world it would have seen is not in the cache.
 
-The format (version 1), a folder:
+The format (version 1; truth records from before 2026-12-25 lack "contact_pos_m", read as none), a folder:
 
   manifest.json      {"format": "rigbench-stream", "version": 1, "observation": {...}, "truth": {...}, "steps": N,
                       "timestep_s": dt, "chunks": ["chunk_00000", ...], "delivered": {...}, "expected": {...},
@@ -155,7 +155,7 @@ def encode_truth(truth: Any, blob: _Blob) -> dict[str, Any]:
             "segmentation": _arrays(blob, truth.segmentation),
             "T_world_object": _arrays(blob, truth.T_world_object),
             "depth_m": _arrays(blob, truth.depth_m), "image_clean": _arrays(blob, truth.image_clean),
-            "contacts": blob.put(truth.contacts)}
+            "contacts": blob.put(truth.contacts), "contact_pos_m": blob.put(truth.contact_pos_m)}
 
 
 def encode_commands(commands: Commands) -> dict[str, Any] | None:

@@ -101,6 +101,8 @@ class Truth:
     static_mask: Mapping[str, npt.NDArray[np.bool_]] = field(default_factory=dict)
     # (N, 2) geom ids of the contacts at this instant (collision scoring)
     contacts: npt.NDArray[np.int32] = field(default_factory=lambda: np.zeros((0, 2), np.int32))
+    # (N, 3) where those contacts are, world frame, metres (what a collision log reports); (0, 3) when not recorded
+    contact_pos_m: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
     # person name -> their truth, when the scorer asks for people (people_truth); empty otherwise
     people: Mapping[str, PersonTruth] = field(default_factory=dict)
 

@@ -328,7 +328,8 @@ class SensorSuite:
             segmentation=segmentation,
             T_world_object=free_body_poses(world.model, world.data, world.names.robot),
             depth_m=depth_m or {}, image_clean=image_clean or {},
-            contacts=np.array(world.data.contact.geom[:world.data.ncon], np.int32).reshape(-1, 2), people=persons)
+            contacts=np.array(world.data.contact.geom[:world.data.ncon], np.int32).reshape(-1, 2),
+            contact_pos_m=np.array(world.data.contact.pos[:world.data.ncon], np.float64).reshape(-1, 3), people=persons)
 
     def replayed_truth(self, doc: dict) -> Truth:
         """Truth as a stream cache holds it (scenarios/stream_cache.py: arrays decoded), with the visibility and
@@ -337,7 +338,9 @@ class SensorSuite:
         return self._truth(stamp_s=doc["stamp_s"], tick=doc["tick"], T_world_base=doc["T_world_base"],
                            base_pose=None if pose is None else Pose2D(*pose), T_world_camera=doc["T_world_camera"],
                            segmentation=doc["segmentation"], T_world_object=doc["T_world_object"],
-                           depth_m=doc["depth_m"], image_clean=doc["image_clean"], contacts=doc["contacts"])
+                           depth_m=doc["depth_m"], image_clean=doc["image_clean"], contacts=doc["contacts"],
+                           # a cache written before the contacts' positions were recorded has none: (0, 3)
+                           contact_pos_m=doc.get("contact_pos_m", np.zeros((0, 3))))
 
     def _truth(self, *, segmentation: dict[str, np.ndarray], **fields) -> Truth:
         # Derived on first reading: a scorer that reads neither (or a recording that logs every 16th frame) does not

@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -79,11 +79,14 @@ class NavNodeParams:
 @dataclass(frozen=True, slots=True, eq=False)
 class NavReport:
     """What the node did since the last observation: the goal events (reached / blocked steps, in order) and the
-    latest step (for a viewer: DWA's arcs, the path); stalls: the navigator's stalls so far in the run."""
+    latest step (for a viewer: DWA's arcs, the path); stalls: the navigator's stalls so far in the run;
+    obstacles_xy_m: (N, 2) the obstacle points DWA keeps its arcs from, in the map frame (placed with the SLAM pose
+    of the last keyframe that refreshed them; what a collision log compares a contact with)."""
 
     events: tuple[NavStep, ...]
     step: NavStep | None
     stalls: int = 0
+    obstacles_xy_m: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 class NavNode:
@@ -137,7 +140,7 @@ class NavNode:
                 self._planning_map.add(out.primary_keyframe, first, primary.poses[out.primary_keyframe])
             self._refresh_maps(out)
         events, self._events = tuple(self._events), []
-        return NavReport(events, self._step, self.navigator.stalls)
+        return NavReport(events, self._step, self.navigator.stalls, self._obstacles_xy)
 
     def _with_shadow(self, local_map: LocalMap) -> LocalMap:
         """The local map with its shadow as obstacle evidence of full (clipped) weight."""

@@ -201,6 +201,8 @@ def test_truth_round_trips_bit_for_bit_with_its_contacts() -> None:
     finally:
         suite.close()
     assert np.array_equal(back.contacts, truth.contacts) and back.contacts.dtype == np.int32
+    assert np.array_equal(back.contact_pos_m, truth.contact_pos_m) and back.contact_pos_m.shape == (len(truth.contacts), 3)
+    assert np.all(np.abs(truth.contact_pos_m[:, 2]) < 0.05)  # the wheels and casters touch the floor at z = 0
     assert np.array_equal(back.T_world_base, truth.T_world_base) and back.base_pose == truth.base_pose
     for field in ("T_world_camera", "segmentation", "T_world_object", "static_mask"):
         a, b = getattr(truth, field), getattr(back, field)

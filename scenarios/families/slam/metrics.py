@@ -100,4 +100,6 @@ NAV_METRICS: tuple[MetricDef, ...] = (
     MetricDef("explored_fraction", "lower", "1", "fraction of the room's truly free floor the primary map knows"),
     MetricDef("explored_area_m2_60s", "lower", "m2", "explored area after 60 s (the area-over-time curve)"),
     MetricDef("time_between_collisions_s", "lower", "s", "run time over (collisions + 1)"),
+    MetricDef("collisions_unseen", "higher", "1", "collisions whose contact point DWA's obstacle points did not hold "
+              "within 5 cm at the first contact (perception misses; collisions.csv has every episode)"),
 )

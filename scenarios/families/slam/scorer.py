@@ -10,10 +10,9 @@ Decisions:
 - The true grid rasterises the static scene between 2 cm and the robot's body height plus 0.1 m: what a robot
   of this height can collide with (desk tops at 0.72 m are not obstacles for a Pioneer; their legs are). The floor
   camera sees the floor under a desk, so this is the grid its map should match.
-- A collision is a contact episode between a robot geom and a static geom other than the floor: contact that
-  resumes within `COLLISION_GAP_S` of the last is the same episode (a robot pushing against a desk leg bounces in
-  and out of contact from one physics step to the next, and counting each touch made one push hundreds of
-  collisions). `contact_time_s` adds up the time in contact, so a long push still shows.
+- A collision is a contact episode between a robot geom and a static geom other than the floor (collision_log.py,
+  which also writes what each touched and whether DWA's map held it there). `contact_time_s` adds up the time in
+  contact, so a long push still shows.
 - The map frame is the odometry frame, which starts at the true spawn pose: T_world_map is the identity for the
   maps and the checkpoints. ATE is evo's APE aligned at the first pose (the first keyframe comes a frame after
   the start), as `evo_ape tum trajectory_<back end>_true.tum trajectory_<back end>.tum --align_origin` gives it.
@@ -33,6 +32,7 @@ from rigbench.algorithms.slam.types import UNKNOWN, GridGeometry, LoopClosure
 from rigbench.algorithms.types import Observation, Pose2D
 from rigbench.scenarios.context import RunContext
 from rigbench.scenarios.families.common.trajectory import path_length_m
+from rigbench.scenarios.families.slam.collision_log import CollisionLog
 from rigbench.scenarios.families.slam.colour_bound import ColourSamples
 from rigbench.scenarios.families.slam.host import SlamHostOutput
 from rigbench.scenarios.families.slam.loop_metrics import (
@@ -55,7 +55,6 @@ GRID_BAND_MARGIN_M = 0.1
 # a wall's foot mapped a few cm off finds the occupied ring within tolerance.
 FLOOR_MARGIN_M = 0.1
 EXPLORED_AT_S = 60.0
-COLLISION_GAP_S = 1.0
 CHECKPOINT_STREAM = 4004  # the checkpoints' random stream, beside the run's seed
 
 
@@ -128,10 +127,7 @@ class SlamScorer:
         self._robot_geom = classes.cls == GeomClasses.ROBOT
         self._obstacle_geom = (classes.cls == GeomClasses.STATIC) & (model.geom_type != mujoco.mjtGeom.mjGEOM_PLANE)
         self.backends: dict[str, _BackendTrack] = {}
-        self.collisions = 0
-        self._last_contact_s = -math.inf
-        self._last_stamp_s: float | None = None
-        self.contact_time_s = 0.0
+        self.collision_log = CollisionLog(model, self._robot_geom, self._obstacle_geom)
         self._true_path: list[np.ndarray] = []
         self._last_node = None
         self._explored_60 = math.nan
@@ -163,16 +159,10 @@ class SlamScorer:
     def observe(self, obs: Observation, truth: Truth, output: object) -> dict[str, float]:
         if truth.T_world_base is not None:
             self._true_path.append(truth.T_world_base)
-        touching = any((self._robot_geom[a] and self._obstacle_geom[b]) or (self._robot_geom[b] and self._obstacle_geom[a])
-                       for a, b in truth.contacts.tolist())
-        if touching:
-            if obs.stamp_s - self._last_contact_s > COLLISION_GAP_S:
-                self.collisions += 1
-            if self._last_stamp_s is not None:
-                self.contact_time_s += obs.stamp_s - self._last_stamp_s
-            self._last_contact_s = obs.stamp_s
-        self._last_stamp_s = obs.stamp_s
-        if not isinstance(output, SlamHostOutput):
+        host = output if isinstance(output, SlamHostOutput) else None
+        self.collision_log.observe(obs.stamp_s, truth, None if host is None else host.nav,
+                                   None if host is None else host.node.pose)
+        if host is None:
             return {}
         node = output.node
         for name, samples in self._colours.items():
@@ -256,8 +246,8 @@ class SlamScorer:
             metrics["closures_front_back_over_front"] = (len(both.closures) / len(front.closures) if front.closures
                                                          else math.inf if both.closures else 1.0)
             metrics["ate_front_back_over_front"] = both.ate_m() / front.ate_m() if front.ate_m() > 0 else math.nan
-        metrics["collisions"] = float(self.collisions)
-        metrics["contact_time_s"] = self.contact_time_s
+        metrics["collisions"] = float(len(self.collision_log.episodes))
+        metrics["contact_time_s"] = self.collision_log.contact_time_s
         metrics["path_length_m"] = path_length_m(self._true_path)
         grid = self.grid
         for camera in self.slam.floor_cameras:
@@ -275,7 +265,9 @@ class SlamScorer:
             metrics["goals_given_up"] = float(self._goals_given_up)
             metrics["stalls"] = float(self._stalls)
             metrics["goal_error_m"] = float(np.mean(self._goal_errors)) if self._goal_errors else math.nan
-            metrics["time_between_collisions_s"] = self.ctx.spec.duration_s / (self.collisions + 1)
+            metrics["time_between_collisions_s"] = self.ctx.spec.duration_s / (metrics["collisions"] + 1)
+            unseen = self.collision_log.unseen()
+            metrics["collisions_unseen"] = math.nan if unseen is None else float(unseen)
         if out_dir is not None:
             self._write(out_dir, primary, grid)
         # A ratio of nothing (precision without closures, an error without goals, the area at 60 s of a shorter run)
@@ -294,5 +286,6 @@ class SlamScorer:
         plot_trajectories(out_dir / "slam_trajectories.png", primary, self.backends, grid)
         plot_maps(out_dir / "slam_maps.png", self._last_node, grid,
                   {c: self.entries[c].floor_preset for c in self.slam.floor_cameras})
+        self.collision_log.write_csv(out_dir / "collisions.csv")
         for camera in self.slam.floor_cameras:  # what a later run can navigate on (`slam.nav.prior_map`)
             write_run_map(out_dir / f"map_{camera}.yaml", self._last_node.maps[camera], self.ctx, camera)
