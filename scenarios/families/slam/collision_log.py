@@ -13,6 +13,11 @@ What a reader needs to tell a perception miss from a control miss, at the episod
   where it touched (a control miss: braking too late, or arcs too close); beyond it, or with no points at all, it
   was not (a perception miss, or a pose error as large). Both frames are the robot's, so the SLAM pose's drift in
   the map frame does not count against the map.
+- how long before the first contact the contact point had been among DWA's points without a break
+  (`dwa_known_s`, over the last `HISTORY_S` at most), and the robot's true speed then (`true_speed_m_s`, over the
+  last `SPEED_WINDOW_S`), then and when the point came into DWA's points (`speed_when_known_m_s`): an obstacle
+  known for longer than the robot needed to stop from that speed (over its deceleration limit) was braked for too
+  late; one that came into the points just before was seen too late.
 - the navigator's state and command then, and whether DWA was braking (no arc kept).
 
 `collisions.csv` holds one row per episode (`CollisionLog.write_csv`).
@@ -23,6 +28,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -39,10 +45,12 @@ COLLISION_GAP_S = 1.0
 # The map metrics' obstacle tolerance (map_metrics.TOL_M): a DWA point this close to the contact point stood for the
 # obstacle that was touched.
 SEEN_TOL_M = 0.05
+HISTORY_S = 10.0  # how far back dwa_known_s looks: several times the 1.4 s a Pioneer needs to stop from 0.42 m/s
+SPEED_WINDOW_S = 0.2  # the true speed at a contact: the mean over the ticks before it
 
 COLUMNS = ("episode", "start_s", "end_s", "contact_s", "obstacle", "robot_geom", "true_x_m", "true_y_m",
            "true_theta_deg", "contact_x_m", "contact_y_m", "nav_state", "command_v_m_s", "command_omega_rad_s",
-           "dwa_braking", "dwa_points", "dwa_nearest_m")
+           "dwa_braking", "dwa_points", "dwa_nearest_m", "dwa_known_s", "true_speed_m_s", "speed_when_known_m_s")
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,6 +70,9 @@ class CollisionEpisode:
     dwa_braking: bool | None  # no arc kept (DwaResult.chosen == -1); None without a DWA decision
     dwa_points: int  # how many obstacle points DWA had (-1 without a navigator)
     dwa_nearest_m: float
+    dwa_known_s: float  # how long the contact point had been among DWA's points (0 if not at contact)
+    true_speed_m_s: float  # the base's true speed over the plane just before the contact
+    speed_when_known_m_s: float  # the same when the contact point came into DWA's points (NaN if it never did)
 
     @property
     def seen(self) -> bool | None:
@@ -98,6 +109,8 @@ class CollisionLog:
         self._open: dict | None = None  # the episode being followed: its first-contact fields, its running totals
         self._last_contact_s = -math.inf
         self._last_stamp_s: float | None = None
+        # (stamp, true pose, the navigator's estimate, DWA's points) of the last HISTORY_S: dwa_known_s, the speed
+        self._history: deque[tuple[float, Pose2D | None, Pose2D | None, npt.NDArray[np.float64] | None]] = deque()
 
     @property
     def episodes(self) -> list[CollisionEpisode]:
@@ -126,6 +139,9 @@ class CollisionLog:
         touching = np.flatnonzero(hit_a | hit_b)
         dt = 0.0 if self._last_stamp_s is None else stamp_s - self._last_stamp_s
         self._last_stamp_s = stamp_s
+        self._history.append((stamp_s, truth.base_pose, estimate, None if nav is None else nav.obstacles_xy_m))
+        while stamp_s - self._history[0][0] > HISTORY_S:
+            self._history.popleft()
         if not len(touching):
             return
         obstacles = [int(pairs[i, 1] if hit_b[i] else pairs[i, 0]) for i in touching]
@@ -159,13 +175,44 @@ class CollisionLog:
                 nearest = float(np.min(np.linalg.norm(dwa_base - contact_base, axis=1)))
             elif not points:
                 nearest = math.inf
+        known = (math.nan if math.isnan(nearest) else self._known_s(stamp_s, contact_xy) if nearest <= SEEN_TOL_M
+                 else 0.0)
+        speed_known = self._speed_m_s(stamp_s - known) if nearest <= SEEN_TOL_M else math.nan
         return {"start_s": stamp_s, "end_s": stamp_s, "contact_s": 0.0, "obstacles": [],
                 "robot_geom": _geom_name(self._model, robot), "true_pose": truth.base_pose,
                 "contact_xy_m": (float(contact_xy[0]), float(contact_xy[1])),
                 "nav_state": "" if step is None else step.state,
                 "command": (math.nan, math.nan) if step is None else (step.command.v_m_s, step.command.omega_rad_s),
                 "dwa_braking": None if step is None or step.dwa is None else step.dwa.chosen < 0,
-                "dwa_points": points, "dwa_nearest_m": nearest}
+                "dwa_points": points, "dwa_nearest_m": nearest, "dwa_known_s": known,
+                "true_speed_m_s": self._speed_m_s(stamp_s), "speed_when_known_m_s": speed_known}
+
+    def _known_s(self, stamp_s: float, contact_xy: npt.NDArray[np.float64]) -> float:
+        """How long before stamp_s the world point contact_xy had been among DWA's points, without a break, each tick
+        compared in its own base frames (truth's for the point, the estimate's for DWA's points)."""
+        earliest = stamp_s
+        for t, true_pose, estimate, points in reversed(self._history):
+            if true_pose is None or estimate is None or points is None or not len(points):
+                break
+            gap = np.min(np.linalg.norm(_to_base(estimate, points) - _to_base(true_pose, contact_xy), axis=1))
+            if gap > SEEN_TOL_M:
+                break
+            earliest = t
+        return stamp_s - earliest
+
+    def _speed_m_s(self, at_s: float) -> float:
+        """The true speed over the plane over the SPEED_WINDOW_S of history before at_s (NaN without enough)."""
+        now = None
+        for t, pose, _, _ in reversed(self._history):
+            if now is None:
+                if t <= at_s + 1e-9:
+                    now = (t, pose)
+                continue
+            if now[0] - t >= SPEED_WINDOW_S:
+                if pose is None or now[1] is None:
+                    return math.nan
+                return math.hypot(now[1].x_m - pose.x_m, now[1].y_m - pose.y_m) / (now[0] - t)
+        return math.nan
 
     @staticmethod
     def _episode(fields: dict) -> CollisionEpisode:
@@ -184,5 +231,6 @@ class CollisionLog:
                 "" if pose is None else f"{math.degrees(pose.theta_rad):.1f}",
                 f"{e.contact_xy_m[0]:.3f}", f"{e.contact_xy_m[1]:.3f}", e.nav_state,
                 f"{e.command[0]:.3f}", f"{e.command[1]:.3f}", "" if e.dwa_braking is None else int(e.dwa_braking),
-                e.dwa_points if e.dwa_points >= 0 else "", f"{e.dwa_nearest_m:.3f}"])
+                e.dwa_points if e.dwa_points >= 0 else "", f"{e.dwa_nearest_m:.3f}", f"{e.dwa_known_s:.2f}",
+                f"{e.true_speed_m_s:.3f}", f"{e.speed_when_known_m_s:.3f}"])
         write_bytes(path, buffer.getvalue().encode())

@@ -96,5 +96,27 @@ def test_the_csv_has_a_row_per_episode(tmp_path) -> None:
     rows = list(csv.DictReader(path.open()))
     assert [r["episode"] for r in rows] == ["1", "2"]
     assert rows[0]["obstacle"] == "leg_1 (desk_c00)" and float(rows[0]["dwa_nearest_m"]) == 0.0
-    assert rows[1]["dwa_points"] == "0" and rows[1]["dwa_nearest_m"] == "inf"
+    assert rows[1]["dwa_points"] == "0" and rows[1]["dwa_nearest_m"] == "inf" and rows[1]["dwa_known_s"] == "0.00"
     assert [p.name for p in tmp_path.iterdir()] == ["collisions.csv"]  # no temporary file left behind
+
+
+def test_how_long_dwa_knew_the_obstacle_and_how_fast_the_robot_came() -> None:
+    """The robot drives at 0.4 m/s towards the leg and slows to 0.1 m/s at 1.5 s; DWA's points hold the leg from 1.0 s
+    on (placed where it is, with a perfect estimate), and the contact comes at 2.5 s: known for 1.5 s, at 0.4 m/s."""
+    collisions = log()
+    for k in range(26):
+        stamp_s = 0.1 * k
+        x_m = 0.7 - 0.1 * (2.5 - stamp_s) if stamp_s >= 1.5 else 0.6 - 0.4 * (1.5 - stamp_s)
+        pose = Pose2D(x_m, 0.0, 0.0)
+        points = [CONTACT_XY] if stamp_s >= 1.0 - 1e-9 else [(5.0, 5.0)]
+        collisions.observe(stamp_s, truth(stamp_s, k == 25, pose=pose), report(points), pose)
+    (episode,) = collisions.episodes
+    assert math.isclose(episode.dwa_known_s, 1.5, abs_tol=1e-9)
+    assert math.isclose(episode.true_speed_m_s, 0.1, rel_tol=1e-9)
+    assert math.isclose(episode.speed_when_known_m_s, 0.4, rel_tol=1e-9)
+    collisions = log()
+    collisions.observe(0.0, truth(0.0, True), report([(5.0, 5.0)]), TRUE_POSE)
+    assert collisions.episodes[0].dwa_known_s == 0.0  # not among the points at contact
+    collisions = log()
+    collisions.observe(0.0, truth(0.0, True), None, None)
+    assert math.isnan(collisions.episodes[0].dwa_known_s)  # no navigator
