@@ -14,8 +14,8 @@ What a reader needs to tell a perception miss from a control miss, at the episod
   was not (a perception miss, or a pose error as large). Both frames are the robot's, so the SLAM pose's drift in
   the map frame does not count against the map.
 - how long before the first contact the contact point had been among DWA's points without a break
-  (`dwa_known_s`, over the last `HISTORY_S` at most), and the robot's true speed then (`true_speed_m_s`, over the
-  last `SPEED_WINDOW_S`), then and when the point came into DWA's points (`speed_when_known_m_s`): an obstacle
+  (`dwa_known_s`, over the last `HISTORY_S` at most), and the robot's true speed at the contact (`true_speed_m_s`,
+  over the last `SPEED_WINDOW_S`) and when the point came into DWA's points (`speed_when_known_m_s`): an obstacle
   known for longer than the robot needed to stop from that speed (over its deceleration limit) was braked for too
   late; one that came into the points just before was seen too late.
 - the navigator's state and command then, and whether DWA was braking (no arc kept).
@@ -45,7 +45,7 @@ COLLISION_GAP_S = 1.0
 # The map metrics' obstacle tolerance (map_metrics.TOL_M): a DWA point this close to the contact point stood for the
 # obstacle that was touched.
 SEEN_TOL_M = 0.05
-HISTORY_S = 10.0  # how far back dwa_known_s looks: several times the 1.4 s a Pioneer needs to stop from 0.42 m/s
+HISTORY_S = 10.0  # how far back dwa_known_s looks: several times the 1.7 s a Pioneer needs to stop from 0.5 m/s
 SPEED_WINDOW_S = 0.2  # the true speed at a contact: the mean over the ticks before it
 
 COLUMNS = ("episode", "start_s", "end_s", "contact_s", "obstacle", "robot_geom", "true_x_m", "true_y_m",
